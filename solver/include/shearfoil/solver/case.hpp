@@ -1,0 +1,185 @@
+// The solver's input and output types: a case (airfoil, paneling, onset flow,
+// domain, iteration controls) and its result (coefficients, surface Cp, panel
+// strengths, optional grid fields). Plain value types with no behaviour, so the
+// service can translate them to and from JSON without the solver knowing JSON.
+//
+// Units: lengths in chords (chord = 1, leading edge at the origin, trailing edge
+// at (1, 0)); speeds in the user's unit, used consistently; angles in radians
+// unless the name ends in _deg.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace shearfoil::solver {
+
+struct vec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+// ---------------------------------------------------------------- airfoils
+
+// Which quartic coefficient the NACA 4-digit thickness uses.
+//  - standard_closed: the published -0.1015 (open trailing edge, thickness
+//    0.0021 t/0.2 at x = 1) with the trailing-edge point closed onto the mean
+//    line, as program AIRFOIL does. The default, so seed cases reproduce.
+//  - closed_form: -0.1036, which closes the section exactly at x = 1.
+enum class naca_trailing_edge { standard_closed, closed_form };
+
+struct naca4 {
+  double camber = 0.0;           // m, fraction of chord (0.02 for "2412")
+  double camber_position = 0.0;  // p, fraction of chord (0.4 for "2412")
+  double thickness = 0.12;       // t, fraction of chord
+  naca_trailing_edge trailing_edge = naca_trailing_edge::standard_closed;
+};
+
+// Joukowski airfoil from the circle |zeta - center| = radius mapped by
+// z = zeta + c^2/zeta, with c chosen so the circle passes through zeta = c
+// (the cusped trailing edge). Seed defaults: symmetric (-0.092376, 0), 1.092376;
+// cambered (-0.05, 0.05), 0.5.
+struct joukowski {
+  vec2 center{-0.05, 0.05};
+  double radius = 0.5;
+};
+
+// User coordinates in Selig order: trailing edge -> upper surface -> leading
+// edge -> lower surface -> trailing edge. Splined and re-paneled by the solver.
+struct coordinates {
+  std::vector<vec2> points;
+};
+
+using airfoil = std::variant<naca4, joukowski, coordinates>;
+
+// Panels on each surface; their sum is the panel count N (even in the seed's
+// default of N/2 each, but any split such as 29 upper / 19 lower is allowed).
+struct paneling {
+  int upper = 50;
+  int lower = 50;
+  double control_point = 0.6;  // RCP: control point at this fraction of each
+                               // panel from its leading-edge end; 0.5 < RCP <= 1
+};
+
+// ---------------------------------------------------------------- onset flow
+
+// Headwinds, written in the wind frame: n is the distance normal to the onset
+// direction, measured from the leading edge (n = -x sin(alpha) + y cos(alpha)).
+struct uniform_flow {
+  double speed = 1.0;
+};
+struct linear_shear {  // U(n) = speed + shear * n  (onset vorticity = -shear)
+  double speed = 1.0;
+  double shear = 0.0;
+};
+struct gaussian_jet {  // U(n) = speed * (1 + amplitude * exp(-(n/width)^2))
+  double speed = 1.0;
+  double amplitude = 0.0;
+  double width = 1.0;
+};
+using headwind = std::variant<uniform_flow, linear_shear, gaussian_jet>;
+
+// Vertical drafts superposed on the headwind (seed DBLFL, DBLNS, DBLCS, DBLSN).
+// With s = x cos(alpha) + y sin(alpha) the along-wind distance from the leading
+// edge and S the domain size, the draft speed is
+//   uniform : W = speed
+//   linear  : W = speed + shear * s
+//   gaussian: W = speed * (1 + amplitude * exp(-(s/width)^2))
+//   cosine  : W = speed * (1 - cos((s + S/2) * pi / 20))
+//   sine    : W = speed * (1 - sin((s + S/2) * pi / 20))
+// The draft blows along -n for "down" and +n for "up".
+enum class draft_shape { uniform, linear, gaussian, cosine, sine };
+struct draft {
+  draft_shape shape = draft_shape::uniform;
+  double speed = 0.0;
+  double shear = 0.0;
+  double amplitude = 0.0;
+  double width = 1.0;
+  bool downward = true;
+};
+
+// ---------------------------------------------------------------- controls
+
+struct domain {
+  double size = 10.0;   // S: side of the square, chords
+  int grid = 41;        // G: nodes per side of the G x G grid
+  vec2 center{0.0, 0.0};  // the seed centres the square on the leading edge
+};
+
+struct iteration {
+  int max = 100;
+  double tolerance = 1e-4;  // on max |gamma^{k+1} - gamma^k|
+};
+
+// Cp reference speed: the far-upstream speed on the stagnation streamline
+// (the seed's U(y_inf)), or a fixed speed given by the user.
+struct reference {
+  bool stagnation_streamline = true;
+  double speed = 1.0;  // used when stagnation_streamline is false
+};
+
+struct solve_case {
+  airfoil shape = naca4{};
+  paneling panels{};
+  double alpha_deg = 0.0;
+  headwind onset = uniform_flow{};
+  std::optional<draft> vertical_draft;
+  domain grid_domain{};
+  iteration iterate{};
+  reference cp_reference{};
+  bool want_field = false;  // return the grid fields of the rotational iteration
+};
+
+// ---------------------------------------------------------------- result
+
+enum class solve_status {
+  ok,             // converged (or no iteration needed)
+  not_converged,  // iteration limit reached; coefficients of the last iterate
+  canceled,       // the cancel flag was raised
+  bad_input,      // a case value outside its documented range
+  bad_geometry,   // the airfoil could not be paneled (crossing, degenerate)
+  singular        // a panel system could not be factorised
+};
+
+const char* to_string(solve_status status);
+
+struct surface_cp {
+  std::vector<double> x, y, cp;  // control points, leading edge -> trailing edge
+};
+
+// Grid fields, row-major with index j * G + i (x fastest).
+struct grid_field {
+  int n = 0;
+  std::vector<double> x, y, u, v, onset_vorticity, vorticity, stream_function;
+  std::vector<unsigned char> inside;  // 1 where the node lies inside the airfoil
+};
+
+struct solve_result {
+  solve_status status = solve_status::ok;
+  std::string message;  // empty when ok; otherwise names the problem
+
+  double cl = 0.0, cd = 0.0, cm_le = 0.0, cm_c4 = 0.0;
+  double zero_lift_angle_deg = 0.0;  // angle of attack of zero lift (negative
+                                     // for positive camber)
+  bool converged = true;
+  int iterations = 0;
+  std::vector<double> residual_history;
+
+  bool reference_is_stagnation = true;
+  double reference_speed = 0.0;  // speed used for Cp
+  double u_upstream = 0.0;       // U(y_inf): far-upstream speed on the
+                                 // stagnation streamline, at the inflow boundary
+  double y_upstream = 0.0;       // y_inf
+
+  // Per panel, in solver order (trailing edge -> lower -> leading edge ->
+  // upper -> trailing edge). x, y are control points; nodes has N + 1 points.
+  std::vector<vec2> nodes;
+  std::vector<double> x, y, sigma, gamma, vs, cp;
+  int lower_panels = 0, upper_panels = 0;
+
+  surface_cp upper, lower;
+  std::optional<grid_field> field;
+};
+
+}  // namespace shearfoil::solver
