@@ -1,0 +1,57 @@
+// Configuration of `shearfoil serve`: command-line flags, each with a matching
+// environment variable (the flag wins), and their defaults.
+//
+//   --port N         SHEARFOIL_PORT         8080 (0 picks a free port)
+//   --bind ADDR      SHEARFOIL_BIND         127.0.0.1 (the container uses 0.0.0.0)
+//   --db PATH        SHEARFOIL_DB           ./shearfoil.db
+//   --workers N      SHEARFOIL_WORKERS      2; solver threads, capped at 2
+//   --max-body BYTES SHEARFOIL_MAX_BODY     1048576
+//   --api-token T    SHEARFOIL_API_TOKEN    none; when set, mutating requests need
+//                                           "Authorization: Bearer T"
+//   --grace SECONDS  SHEARFOIL_GRACE        8; how long SIGTERM waits for running jobs
+//   --http-threads N SHEARFOIL_HTTP_THREADS 64; HTTP connections served at once
+//   log level: SPDLOG_LEVEL (trace, debug, info, warn, error, critical, off)
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace shearfoil::server {
+
+struct service_config {
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  std::string db_path = "./shearfoil.db";
+  int workers = 2;  // 0 only from code (tests that want a queue nobody drains)
+  std::size_t max_body = 1 << 20;
+  std::string api_token;  // empty: no authentication
+  double grace_seconds = 8.0;
+  int http_threads = 64;
+  // Not flags: tuning that tests may change.
+  int keep_alive_seconds = 2;
+  int max_batch = 1000;
+  int max_attempts = 3;
+  double lease_seconds = 30.0;
+  double progress_interval_seconds = 0.2;
+};
+
+inline constexpr int max_workers = 2;  // never more than 2 cores of solver work
+
+struct config_result {
+  std::optional<service_config> config;  // set on success
+  std::vector<std::string> warnings;     // e.g. a worker count that was capped
+  std::string error;                     // set on failure: one line for the user
+  bool help = false;                     // --help was asked for
+};
+
+// Parses the arguments after "serve". `getenv` is injectable for tests.
+config_result parse_config(int argc, const char* const* argv,
+                           const std::function<const char*(const char*)>& getenv);
+
+// The --help text.
+std::string config_usage();
+
+}  // namespace shearfoil::server

@@ -1,0 +1,640 @@
+// SQLite implementation of the job store (see job_store.hpp for the contract).
+//
+// Table layout: `jobs` holds one row per job with its large column (the case
+// document) last, so that listing and claiming never walk its overflow pages;
+// `results` holds one row per succeeded job (its primary key makes a second
+// result for the same job impossible); `idempotency` maps an Idempotency-Key
+// to the jobs it created. Indexes: a partial index over queued jobs in claim
+// order, and (status, id) for filtered listings and counts.
+#include "service/job_store.hpp"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <string>
+#include <unordered_map>
+#include <utility>
+
+namespace shearfoil::server {
+
+namespace {
+
+constexpr int schema_version = 1;
+
+const char* const schema_sql = R"sql(
+CREATE TABLE IF NOT EXISTS jobs (
+  id                 INTEGER PRIMARY KEY AUTOINCREMENT,
+  status             TEXT    NOT NULL CHECK (status IN ('queued','running','succeeded','failed','canceled')),
+  priority           INTEGER NOT NULL DEFAULT 0,
+  attempts           INTEGER NOT NULL DEFAULT 0,
+  created_ms         INTEGER NOT NULL,
+  updated_ms         INTEGER NOT NULL,
+  started_ms         INTEGER,
+  finished_ms        INTEGER,
+  lease_owner        TEXT,
+  lease_expires_ms   INTEGER,
+  cancel_requested   INTEGER NOT NULL DEFAULT 0,
+  progress_iteration INTEGER,
+  progress_residual  REAL,
+  cl REAL, cd REAL, cm_le REAL, cm_c4 REAL, converged INTEGER, iterations INTEGER,
+  solve_ms           REAL,
+  error              TEXT,
+  case_json          TEXT    NOT NULL
+);
+CREATE INDEX IF NOT EXISTS jobs_queue ON jobs (priority DESC, id) WHERE status = 'queued';
+CREATE INDEX IF NOT EXISTS jobs_status ON jobs (status, id);
+CREATE TABLE IF NOT EXISTS results (
+  job_id      INTEGER PRIMARY KEY REFERENCES jobs (id) ON DELETE CASCADE,
+  result_json TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS idempotency (
+  key          TEXT PRIMARY KEY,
+  request_hash TEXT NOT NULL,
+  job_ids      TEXT NOT NULL,
+  created_ms   INTEGER NOT NULL
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT) WITHOUT ROWID;
+)sql";
+
+// Columns read into a job_record, in this order, by read_record().
+#define JOB_COLUMNS                                                                     \
+  "id, status, priority, attempts, created_ms, updated_ms, started_ms, finished_ms, "   \
+  "cancel_requested, progress_iteration, progress_residual, cl, cd, cm_le, cm_c4, "     \
+  "converged, iterations, solve_ms, error"
+
+[[noreturn]] void throw_sqlite(sqlite3* db, int rc, std::string_view what) {
+  std::string message(what);
+  message += ": ";
+  message += db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  throw store_error(rc & 0xff, message);
+}
+
+}  // namespace
+
+bool store_error::busy() const { return code_ == SQLITE_BUSY || code_ == SQLITE_LOCKED; }
+bool store_error::disk_full() const { return code_ == SQLITE_FULL; }
+
+const char* to_string(job_status status) {
+  switch (status) {
+    case job_status::queued: return "queued";
+    case job_status::running: return "running";
+    case job_status::succeeded: return "succeeded";
+    case job_status::failed: return "failed";
+    case job_status::canceled: return "canceled";
+  }
+  return "unknown";
+}
+
+std::optional<job_status> parse_job_status(std::string_view text) {
+  for (auto s : {job_status::queued, job_status::running, job_status::succeeded,
+                 job_status::failed, job_status::canceled})
+    if (text == to_string(s)) return s;
+  return std::nullopt;
+}
+
+// ------------------------------------------------------------- statements
+
+namespace {
+
+// A prepared statement borrowed from a connection's cache: binds by 1-based
+// index, steps, and resets itself when it goes out of scope.
+class statement {
+ public:
+  statement(sqlite3* db, sqlite3_stmt* s) : db_(db), s_(s) {}
+  ~statement() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  statement(const statement&) = delete;
+  statement& operator=(const statement&) = delete;
+
+  statement& bind(int i, std::int64_t v) { check(sqlite3_bind_int64(s_, i, v)); return *this; }
+  statement& bind(int i, int v) { check(sqlite3_bind_int(s_, i, v)); return *this; }
+  statement& bind(int i, double v) { check(sqlite3_bind_double(s_, i, v)); return *this; }
+  statement& bind(int i, std::string_view v) {
+    check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return *this;
+  }
+  statement& bind_null(int i) { check(sqlite3_bind_null(s_, i)); return *this; }
+
+  // True while a row is available.
+  bool step() {
+    int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw_sqlite(db_, rc, "step");
+  }
+  // Steps to the end; returns sqlite3_changes.
+  int run() {
+    while (step()) {
+    }
+    return sqlite3_changes(db_);
+  }
+
+  void reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+
+  bool is_null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
+  std::int64_t i64(int c) const { return sqlite3_column_int64(s_, c); }
+  int i32(int c) const { return sqlite3_column_int(s_, c); }
+  double f64(int c) const { return sqlite3_column_double(s_, c); }
+  std::string text(int c) const {
+    auto p = reinterpret_cast<const char*>(sqlite3_column_text(s_, c));
+    return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(s_, c))) : std::string();
+  }
+
+ private:
+  void check(int rc) {
+    if (rc != SQLITE_OK) throw_sqlite(db_, rc, "bind");
+  }
+  sqlite3* db_;
+  sqlite3_stmt* s_;
+};
+
+job_record read_record(const statement& s, bool with_case) {
+  job_record r;
+  r.id = s.i64(0);
+  r.status = parse_job_status(s.text(1)).value_or(job_status::failed);
+  r.priority = s.i32(2);
+  r.attempts = s.i32(3);
+  r.created_ms = s.i64(4);
+  r.updated_ms = s.i64(5);
+  if (!s.is_null(6)) r.started_ms = s.i64(6);
+  if (!s.is_null(7)) r.finished_ms = s.i64(7);
+  r.cancel_requested = s.i32(8) != 0;
+  if (!s.is_null(9)) r.progress_iteration = s.i32(9);
+  if (!s.is_null(10)) r.progress_residual = s.f64(10);
+  if (!s.is_null(11)) {
+    result_summary m;
+    m.cl = s.f64(11);
+    m.cd = s.f64(12);
+    m.cm_le = s.f64(13);
+    m.cm_c4 = s.f64(14);
+    m.converged = s.i32(15) != 0;
+    m.iterations = s.i32(16);
+    r.summary = m;
+  }
+  if (!s.is_null(17)) r.solve_ms = s.f64(17);
+  r.error = s.text(18);
+  if (with_case) r.case_json = s.text(19);
+  return r;
+}
+
+std::string ids_to_text(const std::vector<std::int64_t>& ids) {
+  std::string out;
+  for (auto id : ids) {
+    if (!out.empty()) out += ',';
+    out += std::to_string(id);
+  }
+  return out;
+}
+
+std::vector<std::int64_t> ids_from_text(const std::string& text) {
+  std::vector<std::int64_t> ids;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    auto comma = text.find(',', start);
+    if (comma == std::string::npos) comma = text.size();
+    ids.push_back(std::stoll(text.substr(start, comma - start)));
+    start = comma + 1;
+  }
+  return ids;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------- connections
+
+struct job_store::connection {
+  sqlite3* db = nullptr;
+  std::unordered_map<std::string_view, sqlite3_stmt*> cache;
+
+  ~connection() {
+    for (auto& [sql, s] : cache) sqlite3_finalize(s);
+    if (db) sqlite3_close_v2(db);
+  }
+
+  // `sql` must outlive the connection (a string literal): it keys the cache.
+  statement prepare(std::string_view sql) {
+    auto it = cache.find(sql);
+    if (it == cache.end()) {
+      sqlite3_stmt* s = nullptr;
+      int rc = sqlite3_prepare_v3(db, sql.data(), static_cast<int>(sql.size()),
+                                  SQLITE_PREPARE_PERSISTENT, &s, nullptr);
+      if (rc != SQLITE_OK) throw_sqlite(db, rc, "prepare");
+      it = cache.emplace(sql, s).first;
+    }
+    return statement(db, it->second);
+  }
+
+  void exec(const char* sql) {
+    char* err = nullptr;
+    int rc = sqlite3_exec(db, sql, nullptr, nullptr, &err);
+    if (rc != SQLITE_OK) {
+      std::string message = err ? err : sqlite3_errstr(rc);
+      sqlite3_free(err);
+      throw store_error(rc & 0xff, std::string(sql).substr(0, 40) + ": " + message);
+    }
+  }
+};
+
+class job_store::lease {
+ public:
+  lease(job_store& store, std::unique_ptr<connection> c) : store_(store), c_(std::move(c)) {}
+  ~lease() {
+    if (!c_) return;
+    // A connection left inside a transaction (it cannot happen through
+    // write(), but be safe) is closed rather than returned.
+    if (!sqlite3_get_autocommit(c_->db)) return;
+    std::lock_guard lock(store_.pool_mutex_);
+    store_.idle_.push_back(std::move(c_));
+  }
+  lease(lease&&) = default;
+  connection* operator->() { return c_.get(); }
+  connection& operator*() { return *c_; }
+
+ private:
+  job_store& store_;
+  std::unique_ptr<connection> c_;
+};
+
+job_store::lease job_store::borrow() {
+  {
+    std::lock_guard lock(pool_mutex_);
+    if (!idle_.empty()) {
+      auto c = std::move(idle_.back());
+      idle_.pop_back();
+      return lease(*this, std::move(c));
+    }
+  }
+  auto c = std::make_unique<connection>();
+  int rc = sqlite3_open_v2(options_.path.c_str(), &c->db,
+                           SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                           nullptr);
+  if (rc != SQLITE_OK) throw_sqlite(c->db, rc, "open " + options_.path);
+  sqlite3_busy_timeout(c->db, options_.busy_timeout_ms);
+  c->exec(options_.synchronous_full ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+  c->exec("PRAGMA foreign_keys=ON");
+  if (options_.max_page_count) {
+    std::string sql = "PRAGMA max_page_count=" + std::to_string(*options_.max_page_count);
+    c->exec(sql.c_str());
+  }
+  return lease(*this, std::move(c));
+}
+
+// Runs body(connection&) inside BEGIN IMMEDIATE ... COMMIT, serialised with the
+// other writers of this process; rolls back and rethrows on any exception.
+template <class F>
+auto job_store::write(std::string_view operation, F&& body) {
+  auto inject = [&](std::string_view op) {
+    if (!options_.fault) return;
+    if (int rc = options_.fault(op); rc != SQLITE_OK)
+      throw store_error(rc & 0xff, std::string(op) + ": injected " + sqlite3_errstr(rc));
+  };
+  auto c = borrow();
+  std::lock_guard lock(write_mutex_);
+  inject(operation);
+  c->prepare("BEGIN IMMEDIATE").run();
+  try {
+    auto value = body(*c);
+    inject(std::string("commit:") + std::string(operation));
+    c->prepare("COMMIT").run();
+    return value;
+  } catch (...) {
+    if (!sqlite3_get_autocommit(c->db)) sqlite3_exec(c->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+job_store::job_store(store_options options) : options_(std::move(options)) {
+  auto c = borrow();
+  // journal_mode is persistent in the file; setting it needs no transaction.
+  c->exec("PRAGMA journal_mode=WAL");
+  std::lock_guard lock(write_mutex_);
+  c->exec("BEGIN IMMEDIATE");
+  try {
+    auto v = c->prepare("PRAGMA user_version");
+    int version = v.step() ? v.i32(0) : 0;
+    if (version > schema_version)
+      throw store_error(SQLITE_MISMATCH, "database " + options_.path + " has schema version " +
+                                             std::to_string(version) + ", newer than this program's");
+    c->exec(schema_sql);
+    c->exec(("PRAGMA user_version=" + std::to_string(schema_version)).c_str());
+    c->exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(c->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+job_store::~job_store() = default;
+
+std::int64_t job_store::now_ms() const {
+  if (options_.clock) return options_.clock();
+  using namespace std::chrono;
+  return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
+}
+
+// ------------------------------------------------------------- submission
+
+submit_outcome job_store::submit(std::span<const new_job> jobs, const std::optional<idempotency>& key) {
+  const auto now = now_ms();
+  return write("submit", [&](connection& c) {
+    submit_outcome out;
+    if (key) {
+      auto q = c.prepare("SELECT request_hash, job_ids FROM idempotency WHERE key = ?1");
+      q.bind(1, key->key);
+      if (q.step()) {
+        out.outcome = q.text(0) == key->request_hash ? submit_outcome::replayed : submit_outcome::conflict;
+        out.ids = ids_from_text(q.text(1));
+        return out;
+      }
+    }
+    auto ins = c.prepare(
+        "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json) "
+        "VALUES ('queued', ?1, ?2, ?2, ?3)");
+    for (const auto& j : jobs) {
+      ins.bind(1, j.priority).bind(2, now).bind(3, j.case_json);
+      ins.run();
+      out.ids.push_back(sqlite3_last_insert_rowid(c.db));
+      ins.reset();
+    }
+    if (key) {
+      auto k = c.prepare(
+          "INSERT INTO idempotency (key, request_hash, job_ids, created_ms) VALUES (?1, ?2, ?3, ?4)");
+      k.bind(1, key->key).bind(2, key->request_hash).bind(3, ids_to_text(out.ids)).bind(4, now);
+      k.run();
+    }
+    out.outcome = submit_outcome::created;
+    return out;
+  });
+}
+
+// ------------------------------------------------------------- the worker side
+
+std::optional<claimed_job> job_store::claim(std::string_view owner, std::int64_t lease_ms) {
+  const auto now = now_ms();
+  return write("claim", [&](connection& c) -> std::optional<claimed_job> {
+    auto s = c.prepare(
+        "UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
+        "started_ms = ?3, updated_ms = ?3, attempts = attempts + 1, "
+        "progress_iteration = NULL, progress_residual = NULL "
+        "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' ORDER BY priority DESC, id LIMIT 1) "
+        "RETURNING id, case_json, attempts");
+    s.bind(1, owner).bind(2, now + lease_ms).bind(3, now);
+    std::optional<claimed_job> job;
+    if (s.step()) job = claimed_job{s.i64(0), s.text(1), s.i32(2)};
+    while (s.step()) {
+    }  // step to SQLITE_DONE before COMMIT
+    return job;
+  });
+}
+
+bool job_store::renew_lease(std::int64_t id, std::string_view owner, std::int64_t lease_ms) {
+  const auto now = now_ms();
+  return write("renew_lease", [&](connection& c) {
+    auto s = c.prepare(
+        "UPDATE jobs SET lease_expires_ms = ?3 "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+    s.bind(1, id).bind(2, owner).bind(3, now + lease_ms);
+    return s.run() == 1;
+  });
+}
+
+bool job_store::record_progress(std::int64_t id, std::string_view owner, int iteration, double residual) {
+  const auto now = now_ms();
+  return write("progress", [&](connection& c) {
+    auto s = c.prepare(
+        "UPDATE jobs SET progress_iteration = ?3, progress_residual = ?4, updated_ms = ?5 "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+    s.bind(1, id).bind(2, owner).bind(3, iteration).bind(4, residual).bind(5, now);
+    return s.run() == 1;
+  });
+}
+
+bool job_store::complete(std::int64_t id, std::string_view owner, const std::string& result_json,
+                         const result_summary& m, double solve_ms) {
+  const auto now = now_ms();
+  return write("complete", [&](connection& c) {
+    auto s = c.prepare(
+        "UPDATE jobs SET status = 'succeeded', finished_ms = ?3, updated_ms = ?3, "
+        "lease_owner = NULL, lease_expires_ms = NULL, cl = ?4, cd = ?5, cm_le = ?6, cm_c4 = ?7, "
+        "converged = ?8, iterations = ?9, solve_ms = ?10, error = NULL "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+    s.bind(1, id).bind(2, owner).bind(3, now).bind(4, m.cl).bind(5, m.cd).bind(6, m.cm_le);
+    s.bind(7, m.cm_c4).bind(8, m.converged ? 1 : 0).bind(9, m.iterations).bind(10, solve_ms);
+    if (s.run() != 1) return false;
+    auto r = c.prepare("INSERT INTO results (job_id, result_json) VALUES (?1, ?2)");
+    r.bind(1, id).bind(2, result_json);
+    r.run();
+    return true;
+  });
+}
+
+bool job_store::fail(std::int64_t id, std::string_view owner, const std::string& error) {
+  const auto now = now_ms();
+  return write("fail", [&](connection& c) {
+    auto s = c.prepare(
+        "UPDATE jobs SET status = 'failed', finished_ms = ?3, updated_ms = ?3, error = ?4, "
+        "lease_owner = NULL, lease_expires_ms = NULL "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+    s.bind(1, id).bind(2, owner).bind(3, now).bind(4, error);
+    return s.run() == 1;
+  });
+}
+
+bool job_store::finish_canceled(std::int64_t id, std::string_view owner) {
+  const auto now = now_ms();
+  return write("finish_canceled", [&](connection& c) {
+    auto s = c.prepare(
+        "UPDATE jobs SET status = 'canceled', finished_ms = ?3, updated_ms = ?3, "
+        "lease_owner = NULL, lease_expires_ms = NULL "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+    s.bind(1, id).bind(2, owner).bind(3, now);
+    return s.run() == 1;
+  });
+}
+
+bool job_store::release(std::int64_t id, std::string_view owner) {
+  const auto now = now_ms();
+  return write("release", [&](connection& c) {
+    auto s = c.prepare(
+        "UPDATE jobs SET status = 'queued', updated_ms = ?3, started_ms = NULL, "
+        "attempts = max(attempts - 1, 0), lease_owner = NULL, lease_expires_ms = NULL, "
+        "progress_iteration = NULL, progress_residual = NULL "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+    s.bind(1, id).bind(2, owner).bind(3, now);
+    return s.run() == 1;
+  });
+}
+
+namespace {
+// The recovery statement shared by start-up and lease expiry; ?3 selects
+// which running jobs it applies to (any, or only those with an expired lease).
+const char* const recover_sql =
+    "UPDATE jobs SET "
+    "  status = CASE WHEN cancel_requested THEN 'canceled' "
+    "                WHEN attempts >= ?1 THEN 'failed' ELSE 'queued' END, "
+    "  error = CASE WHEN cancel_requested THEN NULL "
+    "               WHEN attempts >= ?1 THEN 'abandoned after ' || attempts || "
+    "                 ' attempts: the worker running it stopped without finishing (' || ?4 || ')' "
+    "               ELSE NULL END, "
+    "  finished_ms = CASE WHEN cancel_requested OR attempts >= ?1 THEN ?2 ELSE NULL END, "
+    "  started_ms = CASE WHEN cancel_requested OR attempts >= ?1 THEN started_ms ELSE NULL END, "
+    "  updated_ms = ?2, lease_owner = NULL, lease_expires_ms = NULL, "
+    "  progress_iteration = NULL, progress_residual = NULL "
+    "WHERE status = 'running' AND (?3 = 0 OR lease_expires_ms < ?2)";
+}  // namespace
+
+int job_store::recover_abandoned(int max_attempts) {
+  const auto now = now_ms();
+  return write("recover", [&](connection& c) {
+    auto s = c.prepare(recover_sql);
+    s.bind(1, max_attempts).bind(2, now).bind(3, 0).bind(4, std::string_view("process exited"));
+    return s.run();
+  });
+}
+
+int job_store::recover_expired(int max_attempts) {
+  const auto now = now_ms();
+  return write("recover", [&](connection& c) {
+    auto s = c.prepare(recover_sql);
+    s.bind(1, max_attempts).bind(2, now).bind(3, 1).bind(4, std::string_view("lease expired"));
+    return s.run();
+  });
+}
+
+// ------------------------------------------------------------- the API side
+
+cancel_outcome job_store::cancel(std::int64_t id) {
+  const auto now = now_ms();
+  return write("cancel", [&](connection& c) {
+    auto q = c.prepare("SELECT status FROM jobs WHERE id = ?1");
+    q.bind(1, id);
+    if (!q.step()) return cancel_outcome::not_found;
+    auto status = parse_job_status(q.text(0)).value_or(job_status::failed);
+    switch (status) {
+      case job_status::queued: {
+        auto s = c.prepare(
+            "UPDATE jobs SET status = 'canceled', cancel_requested = 1, finished_ms = ?2, "
+            "updated_ms = ?2 WHERE id = ?1");
+        s.bind(1, id).bind(2, now);
+        s.run();
+        return cancel_outcome::canceled;
+      }
+      case job_status::running: {
+        auto s = c.prepare("UPDATE jobs SET cancel_requested = 1, updated_ms = ?2 WHERE id = ?1");
+        s.bind(1, id).bind(2, now);
+        s.run();
+        return cancel_outcome::requested;
+      }
+      case job_status::canceled: return cancel_outcome::already_canceled;
+      default: return cancel_outcome::finished;
+    }
+  });
+}
+
+bool job_store::cancel_requested(std::int64_t id) {
+  auto c = borrow();
+  auto s = c->prepare("SELECT cancel_requested FROM jobs WHERE id = ?1");
+  s.bind(1, id);
+  return s.step() && s.i32(0) != 0;
+}
+
+remove_outcome job_store::remove(std::int64_t id, job_status* status_out) {
+  return write("remove", [&](connection& c) {
+    auto q = c.prepare("SELECT status FROM jobs WHERE id = ?1");
+    q.bind(1, id);
+    if (!q.step()) return remove_outcome::not_found;
+    auto status = parse_job_status(q.text(0)).value_or(job_status::failed);
+    if (status_out) *status_out = status;
+    if (!is_terminal(status)) return remove_outcome::not_finished;
+    auto r = c.prepare("DELETE FROM results WHERE job_id = ?1");
+    r.bind(1, id);
+    r.run();
+    auto s = c.prepare("DELETE FROM jobs WHERE id = ?1");
+    s.bind(1, id);
+    s.run();
+    return remove_outcome::removed;
+  });
+}
+
+std::optional<job_record> job_store::get(std::int64_t id, bool with_case) {
+  auto c = borrow();
+  if (with_case) {
+    auto s = c->prepare("SELECT " JOB_COLUMNS ", case_json FROM jobs WHERE id = ?1");
+    s.bind(1, id);
+    if (!s.step()) return std::nullopt;
+    return read_record(s, true);
+  }
+  auto s = c->prepare("SELECT " JOB_COLUMNS " FROM jobs WHERE id = ?1");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_record(s, false);
+}
+
+std::optional<std::string> job_store::result(std::int64_t id) {
+  auto c = borrow();
+  auto s = c->prepare("SELECT result_json FROM results WHERE job_id = ?1");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return s.text(0);
+}
+
+job_page job_store::list(std::optional<job_status> status, int limit, std::optional<std::int64_t> before) {
+  auto c = borrow();
+  const std::int64_t bound = before.value_or(INT64_MAX);
+  job_page page;
+  auto collect = [&](statement& s) {
+    while (s.step()) {
+      if (static_cast<int>(page.jobs.size()) == limit) {
+        page.next_before = page.jobs.back().id;
+        break;
+      }
+      page.jobs.push_back(read_record(s, false));
+    }
+  };
+  if (status) {
+    auto s = c->prepare("SELECT " JOB_COLUMNS
+                        " FROM jobs WHERE status = ?1 AND id < ?2 ORDER BY id DESC LIMIT ?3");
+    s.bind(1, std::string_view(to_string(*status))).bind(2, bound).bind(3, limit + 1);
+    collect(s);
+  } else {
+    auto s = c->prepare("SELECT " JOB_COLUMNS " FROM jobs WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
+    s.bind(1, bound).bind(2, limit + 1);
+    collect(s);
+  }
+  return page;
+}
+
+std::map<job_status, std::int64_t> job_store::counts() {
+  auto c = borrow();
+  std::map<job_status, std::int64_t> out;
+  for (auto s : {job_status::queued, job_status::running, job_status::succeeded,
+                 job_status::failed, job_status::canceled})
+    out[s] = 0;
+  auto s = c->prepare("SELECT status, count(*) FROM jobs GROUP BY status");
+  while (s.step())
+    if (auto st = parse_job_status(s.text(0))) out[*st] = s.i64(1);
+  return out;
+}
+
+void job_store::probe_writable() {
+  const auto now = now_ms();
+  write("probe", [&](connection& c) {
+    auto s = c.prepare("INSERT OR REPLACE INTO meta (key, value) VALUES ('ready_probe', ?1)");
+    s.bind(1, now);
+    s.run();
+    return 0;
+  });
+}
+
+void job_store::checkpoint() {
+  auto c = borrow();
+  int rc = sqlite3_wal_checkpoint_v2(c->db, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+  if (rc != SQLITE_OK && rc != SQLITE_BUSY) throw_sqlite(c->db, rc, "checkpoint");
+}
+
+}  // namespace shearfoil::server

@@ -1,0 +1,24 @@
+// Logs of the service: spdlog, one JSON object per line on stderr,
+//   {"time":"2026-01-02T03:04:05.678Z","level":"info","msg":"...", ...fields}
+// with every string JSON-escaped (spdlog's %v is not). The level comes from
+// SPDLOG_LEVEL (default info).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <string>
+#include <string_view>
+
+namespace shearfoil::server {
+
+// Installs the JSON formatter on the default logger and reads SPDLOG_LEVEL.
+// Safe to call more than once.
+void setup_logging();
+
+// Formats one log line (without the newline): exposed for tests.
+std::string format_log_line(std::string_view time, std::string_view level, std::string_view message);
+
+// Logs `message` with extra structured fields merged into the line.
+void log_event(spdlog::level::level_enum level, std::string_view message, const nlohmann::json& fields);
+
+}  // namespace shearfoil::server

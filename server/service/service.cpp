@@ -1,0 +1,208 @@
+// Assembly of the service (app.hpp) and the `shearfoil serve` entry point
+// (service.hpp): configuration, signals, start-up, drain and exit.
+#include "service/service.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <future>
+#include <random>
+#include <stdexcept>
+
+#include "service/app.hpp"
+#include "service/logging.hpp"
+
+namespace shearfoil::server {
+
+namespace {
+
+using steady = std::chrono::steady_clock;
+
+steady::duration seconds(double s) {
+  return std::chrono::duration_cast<steady::duration>(std::chrono::duration<double>(s));
+}
+
+// "host:pid:random": the lease owner of this process's workers.
+std::string process_identity() {
+  char host[256] = "host";
+  gethostname(host, sizeof host - 1);
+  std::random_device rd;
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%s:%d:%08x", host, static_cast<int>(getpid()), rd());
+  return buf;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ file_lock
+
+file_lock::file_lock(const std::string& path) {
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw std::runtime_error(path + " is already served by another shearfoil process");
+    throw std::runtime_error("cannot lock " + path + ": " + std::strerror(err));
+  }
+}
+
+file_lock::~file_lock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
+}
+
+// ------------------------------------------------------------------ service_app
+
+service_app::service_app(service_config config) : config_(std::move(config)) {}
+
+service_app::~service_app() {
+  try {
+    shutdown();
+  } catch (...) {
+    // Destructors must not throw; shutdown already logged what went wrong.
+  }
+}
+
+int service_app::start() {
+  lock_ = std::make_unique<file_lock>(config_.db_path);
+  store_options so;
+  so.path = config_.db_path;
+  store_ = std::make_unique<job_store>(so);
+  if (int n = store_->recover_abandoned(config_.max_attempts); n > 0)
+    log_event(spdlog::level::warn, "requeued jobs left running by a previous process",
+              {{"jobs", n}, {"db", config_.db_path}});
+
+  worker_options wo;
+  wo.count = std::min(config_.workers, max_workers);
+  wo.lease_ms = static_cast<std::int64_t>(config_.lease_seconds * 1000);
+  wo.progress_interval_ms = static_cast<std::int64_t>(config_.progress_interval_seconds * 1000);
+  wo.max_attempts = config_.max_attempts;
+  wo.owner_prefix = process_identity();
+  workers_ = std::make_unique<worker_pool>(*store_, metrics_, wo);
+  workers_->on_finished([this](std::int64_t id) { waiters_.notify(id); });
+  workers_->start();
+
+  server_ = std::make_unique<httplib::Server>();
+  const int threads = config_.http_threads;
+  server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  server_->set_keep_alive_timeout(config_.keep_alive_seconds);
+  server_->set_keep_alive_max_count(1000);
+  server_->set_read_timeout(5, 0);
+  server_->set_write_timeout(5, 0);
+  server_->set_payload_max_length(config_.max_body);
+  server_->set_tcp_nodelay(true);
+  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+  install_api(*server_, api_context{config_, *store_, workers_.get(), metrics_, draining_, waiters_});
+
+  if (config_.port == 0) {
+    port_ = server_->bind_to_any_port(config_.bind);
+  } else {
+    port_ = server_->bind_to_port(config_.bind, config_.port) ? config_.port : -1;
+  }
+  if (port_ <= 0)
+    throw std::runtime_error("cannot listen on " + config_.bind + ":" + std::to_string(config_.port));
+  listener_ = std::thread([this] { server_->listen_after_bind(); });
+  const auto give_up = steady::now() + std::chrono::seconds(5);
+  while (!server_->is_running() && steady::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (!server_->is_running()) throw std::runtime_error("HTTP server did not start");
+  return port_;
+}
+
+bool service_app::shutdown() {
+  if (stopped_) return true;
+  stopped_ = true;
+  const auto t0 = steady::now();
+  const double grace = config_.grace_seconds;
+  draining_ = true;
+  bool in_time = true;
+  if (workers_) {
+    workers_->stop_claiming();
+    if (!workers_->wait_idle(t0 + seconds(0.75 * grace))) {
+      log_event(spdlog::level::warn, "grace period running out; interrupting running jobs",
+                {{"running", workers_->busy()}});
+      workers_->interrupt();
+    }
+    in_time = workers_->join(t0 + seconds(0.9 * grace));
+  }
+  if (server_) {
+    server_->stop();
+    if (listener_.joinable()) listener_.join();
+  }
+  workers_.reset();
+  return in_time && steady::now() - t0 <= seconds(grace);
+}
+
+// ------------------------------------------------------------------ run_service
+
+int run_service(int argc, char** argv) {
+  setup_logging();
+  auto parsed = parse_config(argc, argv, [](const char* name) { return std::getenv(name); });
+  if (parsed.help) {
+    std::fputs(config_usage().c_str(), stdout);
+    return 0;
+  }
+  if (!parsed.config) {
+    std::fprintf(stderr, "shearfoil serve: %s\n", parsed.error.c_str());
+    return 2;
+  }
+  for (auto& w : parsed.warnings) log_event(spdlog::level::warn, w, {});
+  const service_config cfg = *parsed.config;
+
+  // Signals are taken synchronously by this thread; every thread started
+  // from here on inherits the blocked mask.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  service_app app(cfg);
+  int port = 0;
+  try {
+    port = app.start();
+  } catch (const std::exception& e) {
+    log_event(spdlog::level::critical, "cannot start", {{"error", e.what()}});
+    std::fprintf(stderr, "shearfoil serve: %s\n", e.what());
+    return 1;
+  }
+  log_event(spdlog::level::info, "listening",
+            {{"bind", cfg.bind}, {"port", port}, {"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
+             {"db", cfg.db_path}, {"workers", cfg.workers}, {"http_threads", cfg.http_threads},
+             {"auth", !cfg.api_token.empty()}, {"grace_seconds", cfg.grace_seconds}});
+
+  int signal_number = 0;
+  while (signal_number == 0) {
+    timespec tick{0, 250 * 1000 * 1000};
+    int sig = sigtimedwait(&stop_signals, nullptr, &tick);
+    if (sig == SIGTERM || sig == SIGINT) signal_number = sig;
+    else if (!app.listening()) {
+      log_event(spdlog::level::critical, "HTTP server stopped unexpectedly", {});
+      return 1;
+    }
+  }
+  log_event(spdlog::level::info, "draining", {{"signal", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"},
+                                              {"grace_seconds", cfg.grace_seconds}});
+  auto done = std::async(std::launch::async, [&app] { return app.shutdown(); });
+  if (done.wait_for(seconds(cfg.grace_seconds)) != std::future_status::ready) {
+    // Everything acknowledged is already committed: leaving now loses nothing.
+    log_event(spdlog::level::warn, "grace period over; exiting without waiting for the HTTP server", {});
+    spdlog::default_logger_raw()->flush();
+    std::fflush(nullptr);
+    std::_Exit(0);
+  }
+  log_event(spdlog::level::info, "stopped", {{"in_time", done.get()}});
+  return 0;
+}
+
+}  // namespace shearfoil::server

@@ -1,0 +1,12 @@
+// `shearfoil serve`: the HTTP job service (issue 3). main.cpp hands it the
+// arguments that follow the word "serve".
+#pragma once
+
+namespace shearfoil::server {
+
+// Runs the service until SIGTERM or SIGINT, then drains (see app.hpp) and
+// returns 0. Returns 2 for bad flags or environment, 1 when the service cannot
+// start (database unusable or already served by another process, port taken).
+int run_service(int argc, char** argv);
+
+}  // namespace shearfoil::server

@@ -1,0 +1,337 @@
+// Worker threads and their supervisor (see workers.hpp for the contract).
+#include "service/workers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <nlohmann/json.hpp>
+
+#include "contract/case_json.hpp"
+#include "service/logging.hpp"
+#include "shearfoil/solver.hpp"
+
+namespace shearfoil::server {
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+result_summary summarize(const solver::solve_result& r) {
+  auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  return {finite(r.cl), finite(r.cd), finite(r.cm_le), finite(r.cm_c4), r.converged, r.iterations};
+}
+
+}  // namespace
+
+worker_pool::worker_pool(job_store& store, metrics& m, worker_options options)
+    : store_(store), metrics_(m), options_(std::move(options)) {
+  options_.count = std::clamp(options_.count, 0, 2);
+  for (int i = 0; i < options_.count; ++i) {
+    auto s = std::make_unique<slot>();
+    s->owner = options_.owner_prefix + "/w" + std::to_string(i);
+    slots_.push_back(std::move(s));
+  }
+}
+
+worker_pool::~worker_pool() {
+  if (!threads_.empty() || supervisor_.joinable()) {
+    stop_claiming();
+    interrupt();
+    join(clock_type::now() + std::chrono::seconds(5));
+  }
+}
+
+void worker_pool::start() {
+  for (auto& s : slots_) threads_.emplace_back([this, p = s.get()] { run(*p); });
+  if (!slots_.empty()) supervisor_ = std::thread([this] { supervise(); });
+}
+
+void worker_pool::notify() {
+  {
+    std::lock_guard lock(mutex_);
+    ++notifications_;
+  }
+  wake_.notify_all();
+}
+
+void worker_pool::request_cancel(std::int64_t id) {
+  for (auto& s : slots_)
+    if (s->job.load() == id) s->cancel = true;
+}
+
+void worker_pool::stop_claiming() {
+  claiming_ = false;
+  notify();
+}
+
+int worker_pool::busy() const {
+  int n = 0;
+  for (auto& s : slots_)
+    if (s->job.load() != 0) ++n;
+  return n;
+}
+
+bool worker_pool::wait_idle(clock_type::time_point deadline) {
+  std::unique_lock lock(mutex_);
+  return idle_.wait_until(lock, deadline, [&] { return busy() == 0; });
+}
+
+void worker_pool::interrupt() {
+  for (auto& s : slots_)
+    if (s->job.load() != 0) {
+      s->interrupted = true;
+      s->cancel = true;
+    }
+}
+
+bool worker_pool::join(clock_type::time_point deadline) {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    claiming_ = false;
+  }
+  wake_.notify_all();
+  bool all = true;
+  for (std::size_t i = 0; i < threads_.size(); ++i) {
+    while (!slots_[i]->exited && clock_type::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (slots_[i]->exited) {
+      threads_[i].join();
+      continue;
+    }
+    // A solve that does not look at its cancel flag: give its job back to the
+    // queue now and leave the thread behind (the process is about to exit).
+    all = false;
+    if (auto id = slots_[i]->job.load()) {
+      try {
+        store_.release(id, slots_[i]->owner);
+      } catch (const std::exception& e) {
+        log_event(spdlog::level::err, "could not requeue a job at shutdown", {{"job", id}, {"error", e.what()}});
+      }
+    }
+    log_event(spdlog::level::warn, "worker did not stop in time; detached", {{"worker", slots_[i]->owner}});
+    threads_[i].detach();
+  }
+  threads_.clear();
+  if (supervisor_.joinable()) supervisor_.join();
+  return all;
+}
+
+bool worker_pool::persist(const char* what, const std::function<bool()>& write) {
+  auto delay = std::chrono::milliseconds(20);
+  const auto give_up = clock_type::now() + std::chrono::seconds(60);
+  for (;;) {
+    try {
+      return write();
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::warn, "job store write failed; retrying", {{"step", what}, {"error", e.what()}});
+      if (stopping_ || clock_type::now() > give_up) throw;
+    }
+    std::unique_lock lock(mutex_);
+    wake_.wait_for(lock, delay, [&] { return stopping_.load(); });
+    delay = std::min(delay * 2, std::chrono::milliseconds(2000));
+  }
+}
+
+void worker_pool::run(slot& s) {
+  auto backoff = std::chrono::milliseconds(10);
+  while (!stopping_) {
+    std::uint64_t seen;
+    {
+      std::unique_lock lock(mutex_);
+      if (!claiming_) {
+        wake_.wait(lock, [&] { return stopping_.load(); });
+        break;
+      }
+      seen = notifications_;
+    }
+    std::optional<claimed_job> job;
+    try {
+      job = store_.claim(s.owner, options_.lease_ms);
+      backoff = std::chrono::milliseconds(10);
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::warn, "claim failed", {{"worker", s.owner}, {"error", e.what()}});
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, backoff, [&] { return stopping_.load(); });
+      backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+      continue;
+    }
+    if (!job) {
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(250),
+                     [&] { return stopping_ || !claiming_ || notifications_ != seen; });
+      continue;
+    }
+    if (!claiming_) {  // claimed while shutdown began: hand it straight back
+      try {
+        store_.release(job->id, s.owner);
+      } catch (const std::exception&) {
+        // It stays `running`; start-up recovery requeues it.
+      }
+      continue;
+    }
+    try {
+      execute(s, *job);
+    } catch (const std::exception& e) {
+      // Only the store can throw out of execute (after persist gave up): the
+      // job keeps its lease, which expires, and the job runs again.
+      log_event(spdlog::level::err, "could not record a job's outcome",
+                {{"job", job->id}, {"worker", s.owner}, {"error", e.what()}});
+    } catch (...) {
+      log_event(spdlog::level::err, "could not record a job's outcome", {{"job", job->id}, {"worker", s.owner}});
+    }
+    {
+      std::lock_guard lock(mutex_);
+      s.job = 0;
+    }
+    metrics_.add_workers_busy(-1);
+    idle_.notify_all();
+  }
+  s.exited = true;
+}
+
+void worker_pool::execute(slot& s, const claimed_job& job) {
+  s.cancel = false;
+  s.interrupted = false;
+  {
+    std::lock_guard lock(mutex_);
+    s.job = job.id;
+  }
+  metrics_.add_workers_busy(1);
+  const auto t0 = clock_type::now();
+  const std::string& owner = s.owner;
+
+  auto finish_failed = [&](const std::string& reason) {
+    log_event(spdlog::level::info, "job failed", {{"job", job.id}, {"error", reason}});
+    persist("fail", [&] { return store_.fail(job.id, owner, reason); });
+    metrics_.observe_solve("failed", seconds_since(t0));
+    if (finished_) finished_(job.id);
+  };
+
+  // The stored case was validated when it was submitted; parse it again to get
+  // the solver's types (and to refuse a row that was edited by hand).
+  parsed_case parsed;
+  try {
+    parsed = parse_case(nlohmann::json::parse(job.case_json));
+  } catch (const std::exception& e) {
+    finish_failed(std::string("stored case is not valid JSON: ") + e.what());
+    return;
+  }
+  if (!parsed.value) {
+    std::string reason = "stored case is not valid";
+    if (!parsed.errors.empty()) reason += ": " + parsed.errors[0].pointer + " " + parsed.errors[0].message;
+    finish_failed(reason);
+    return;
+  }
+
+  solver::solve_control control;
+  control.cancel = &s.cancel;
+  auto last_progress = clock_type::now() - std::chrono::hours(1);
+  const auto interval = std::chrono::milliseconds(options_.progress_interval_ms);
+  control.progress = [&](int iteration, double residual) {
+    auto now = clock_type::now();
+    if (now - last_progress < interval) return;
+    last_progress = now;
+    try {
+      store_.record_progress(job.id, owner, iteration, std::isfinite(residual) ? residual : -1.0);
+    } catch (const std::exception& e) {
+      // Progress is advisory: losing one update is not worth failing the job.
+      log_event(spdlog::level::debug, "progress not recorded", {{"job", job.id}, {"error", e.what()}});
+    }
+  };
+
+  solver::solve_result result;
+  try {
+    result = solver::solve(*parsed.value, control);
+  } catch (const std::exception& e) {
+    finish_failed(std::string("solver raised an exception: ") + e.what());
+    return;
+  } catch (...) {
+    finish_failed("solver raised an unknown exception");
+    return;
+  }
+  const double solve_seconds = seconds_since(t0);
+
+  switch (result.status) {
+    case solver::solve_status::ok:
+    case solver::solve_status::not_converged: {
+      std::string text;
+      try {
+        text = result_to_json(result, parsed.normalized).dump();
+      } catch (const std::exception& e) {
+        finish_failed(std::string("result could not be serialised: ") + e.what());
+        return;
+      }
+      bool ok = persist("complete", [&] {
+        return store_.complete(job.id, owner, text, summarize(result), solve_seconds * 1000.0);
+      });
+      if (!ok)
+        log_event(spdlog::level::warn, "job was taken from this worker; result discarded", {{"job", job.id}});
+      metrics_.observe_solve(result.converged ? "succeeded" : "succeeded_not_converged", solve_seconds);
+      log_event(spdlog::level::debug, "job succeeded",
+                {{"job", job.id}, {"solve_ms", solve_seconds * 1000.0}, {"converged", result.converged}});
+      if (finished_) finished_(job.id);
+      return;
+    }
+    case solver::solve_status::canceled:
+      if (s.interrupted) {
+        persist("release", [&] { return store_.release(job.id, owner); });
+        log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", job.id}});
+        return;
+      }
+      persist("cancel", [&] { return store_.finish_canceled(job.id, owner); });
+      metrics_.observe_solve("canceled", solve_seconds);
+      log_event(spdlog::level::info, "job canceled", {{"job", job.id}});
+      if (finished_) finished_(job.id);
+      return;
+    default: {
+      std::string reason = solver::to_string(result.status);
+      if (!result.message.empty()) reason += ": " + result.message;
+      finish_failed(reason);
+      return;
+    }
+  }
+}
+
+void worker_pool::supervise() {
+  auto last_renew = clock_type::now();
+  auto last_reap = clock_type::now();
+  const auto renew_every = std::chrono::milliseconds(std::max<std::int64_t>(options_.lease_ms / 3, 50));
+  while (!stopping_) {
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(250), [&] { return stopping_.load(); });
+    }
+    if (stopping_) break;
+    const auto now = clock_type::now();
+    const bool renew = now - last_renew >= renew_every;
+    if (renew) last_renew = now;
+    for (auto& s : slots_) {
+      auto id = s->job.load();
+      if (id == 0) continue;
+      try {
+        if (!s->cancel && store_.cancel_requested(id)) s->cancel = true;
+        if (renew) store_.renew_lease(id, s->owner, options_.lease_ms);
+      } catch (const std::exception& e) {
+        log_event(spdlog::level::warn, "lease upkeep failed", {{"job", id}, {"error", e.what()}});
+      }
+    }
+    if (now - last_reap >= std::chrono::seconds(5)) {
+      last_reap = now;
+      try {
+        if (int n = store_.recover_expired(options_.max_attempts); n > 0) {
+          log_event(spdlog::level::warn, "requeued jobs whose lease expired", {{"jobs", n}});
+          notify();
+        }
+      } catch (const std::exception& e) {
+        log_event(spdlog::level::warn, "lease reaping failed", {{"error", e.what()}});
+      }
+    }
+  }
+}
+
+}  // namespace shearfoil::server

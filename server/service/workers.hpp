@@ -1,0 +1,97 @@
+// The solver workers: at most two threads that claim jobs from the store, run
+// solver::solve on them and write the outcome back, plus a supervisor thread
+// that renews the leases of running jobs, picks up cancel requests written to
+// the database, reaps jobs whose lease expired and checkpoints the WAL.
+//
+// Outcomes: a solve with status ok or not_converged ends the job `succeeded`
+// (the result says converged = false); canceled ends it `canceled`, or puts it
+// back in the queue when the cancel came from shutdown; any other status, an
+// invalid stored case or an exception from the solver ends it `failed` with the
+// reason. A worker thread survives all of these. When the store cannot be
+// written (busy, disk full) the worker keeps the outcome and retries with
+// backoff; if it gives up, the lease expires and the job runs again.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "service/job_store.hpp"
+#include "service/metrics.hpp"
+
+namespace shearfoil::server {
+
+struct worker_options {
+  int count = 2;
+  std::int64_t lease_ms = 30000;
+  std::int64_t progress_interval_ms = 200;
+  int max_attempts = 3;
+  std::string owner_prefix;  // unique per process; worker i owns "<prefix>/w<i>"
+};
+
+// Called on a worker thread whenever a job reaches a terminal state.
+using job_finished_callback = std::function<void(std::int64_t id)>;
+
+class worker_pool {
+ public:
+  worker_pool(job_store& store, metrics& m, worker_options options);
+  ~worker_pool();  // stops and joins (running solves are canceled and released)
+  worker_pool(const worker_pool&) = delete;
+  worker_pool& operator=(const worker_pool&) = delete;
+
+  void start();
+  void notify();                     // new work may be queued
+  void request_cancel(std::int64_t id);  // in-memory fast path to a running job
+  void on_finished(job_finished_callback cb) { finished_ = std::move(cb); }
+
+  // Shutdown, in order: stop claiming; wait until no job runs (true) or the
+  // deadline passes (false); interrupt the solves still running, which puts
+  // their jobs back in the queue; join all threads.
+  void stop_claiming();
+  bool wait_idle(std::chrono::steady_clock::time_point deadline);
+  void interrupt();
+  // Joins the threads, waiting at most until `deadline` for a solve that
+  // ignores its cancel flag; returns false (and detaches) when one did not
+  // return, after releasing its job in the database.
+  bool join(std::chrono::steady_clock::time_point deadline);
+
+  int busy() const;
+
+ private:
+  struct slot {
+    std::atomic<std::int64_t> job{0};
+    std::atomic<bool> cancel{false};
+    std::atomic<bool> interrupted{false};  // the cancel came from shutdown
+    std::string owner;
+    std::atomic<bool> exited{false};
+  };
+  void run(slot& s);
+  void execute(slot& s, const claimed_job& job);
+  void supervise();
+  // Retries a store write until it succeeds, the pool is told to stop, or it
+  // has failed for about a minute.
+  bool persist(const char* what, const std::function<bool()>& write);
+
+  job_store& store_;
+  metrics& metrics_;
+  worker_options options_;
+  job_finished_callback finished_;
+  std::vector<std::unique_ptr<slot>> slots_;
+  std::vector<std::thread> threads_;
+  std::thread supervisor_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable idle_;
+  std::atomic<bool> claiming_{true};
+  std::atomic<bool> stopping_{false};
+  std::uint64_t notifications_ = 0;  // guarded by mutex_
+};
+
+}  // namespace shearfoil::server
