@@ -28,6 +28,7 @@ add_library(shearfoil_contract STATIC ${SHEARFOIL_CONTRACT_SOURCES} "${SHEARFOIL
 target_include_directories(shearfoil_contract PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(shearfoil_contract SYSTEM PRIVATE "${SHEARFOIL_VALIJSON_DIR}")
 target_link_libraries(shearfoil_contract PUBLIC shearfoil_solver nlohmann_json::nlohmann_json)
+target_compile_definitions(shearfoil_contract PRIVATE SHEARFOIL_VERSION="${PROJECT_VERSION}")
 
 file(GLOB SHEARFOIL_SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
 if(SHEARFOIL_SERVICE_SOURCES)
