@@ -213,8 +213,8 @@ int main(int argc, char** argv) {
     if (command == "schema") return cmd_schema(args);
     if (command == "serve") {
 #if defined(SHEARFOIL_SERVE_AVAILABLE)
-      // The service sees its own argument vector: argv[0] = "serve", then its flags.
-      return shearfoil::server::run_service(argc - 1, argv + 1);
+      // The service takes the arguments that follow the word "serve".
+      return shearfoil::server::run_service(argc - 2, argv + 2);
 #else
       error_line("serve: not built");
       return 2;

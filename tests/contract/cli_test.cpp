@@ -1,0 +1,356 @@
+// The `shearfoil` command line, run as a subprocess (the real built binary,
+// SHEARFOIL_EXE) on case files in a temporary directory and on standard input:
+// exit codes, exactly one line on stderr for bad input, and result JSON on
+// stdout that validates against schema/result.schema.json.
+//
+// Tests that need the real solver skip themselves while solve() is still the
+// scaffold that answers "solver not yet implemented"; once the solver lands
+// they run and assert numbers.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "contract/cases.hpp"
+#include "contract/assets.hpp"
+#include "contract/case_json.hpp"
+
+#ifndef SHEARFOIL_EXE
+#error "SHEARFOIL_EXE must name the shearfoil executable"
+#endif
+
+namespace shearfoil::contract_test {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+struct run_result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string tmpl = (fs::temp_directory_path() / "shearfoil-cli-XXXXXX").string();
+    ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
+    dir_ = tmpl;
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  // Writes `text` to a file in the temporary directory and returns its path.
+  static std::string write(const std::string& name, const std::string& text) {
+    fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+  // Runs shearfoil with `args` (already quoted as needed), stdin from
+  // `stdin_path` (or /dev/null).
+  static run_result run(const std::string& args, const std::string& stdin_path = "/dev/null") {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    std::string command = quote(SHEARFOIL_EXE) + " " + args + " < " + quote(stdin_path) + " > " +
+                          quote(out.string()) + " 2> " + quote(err.string());
+    int status = std::system(command.c_str());
+    run_result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  static run_result solve(const json& c, const std::string& flags = "") {
+    return run("solve " + flags + (flags.empty() ? "" : " ") + quote(write("case.json", c.dump())));
+  }
+
+  static fs::path dir_;
+};
+fs::path Cli::dir_;
+
+bool one_line(const std::string& s) {
+  return !s.empty() && s.back() == '\n' && s.find('\n') == s.size() - 1;
+}
+
+std::string describe(const std::vector<server::field_error>& errors) {
+  std::string out;
+  for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
+  return out;
+}
+
+// The result printed on stdout: one JSON document, valid against the schema.
+json parse_result(const run_result& r) {
+  json j = json::parse(r.out);  // throws (fails the test) if not JSON
+  auto errors = server::check_against_schema("schema/result.schema.json", j);
+  EXPECT_TRUE(errors.empty()) << describe(errors);
+  return j;
+}
+
+#define SKIP_UNTIL_SOLVER(r)                                                      \
+  if ((r).code == 2 && (r).err.find("solver not yet implemented") != std::string::npos) \
+  GTEST_SKIP() << "waiting for the solver (solve() is still the scaffold)"
+
+// ---------------------------------------------------------------- commands
+
+TEST_F(Cli, Version) {
+  auto r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "shearfoil " + std::string(server::version()) + "\n");
+}
+
+TEST_F(Cli, Help) {
+  auto r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr("solve"));
+  EXPECT_THAT(r.out, HasSubstr("schema case|result"));
+  EXPECT_THAT(r.out, HasSubstr("serve"));
+}
+
+TEST_F(Cli, NoArgumentsOrUnknownCommand) {
+  auto r = run("");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("usage"));
+  r = run("frobnicate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("unknown command 'frobnicate'"));
+}
+
+TEST_F(Cli, SchemaPrintsTheEmbeddedSchemas) {
+  for (const char* which : {"case", "result"}) {
+    auto r = run(std::string("schema ") + which);
+    EXPECT_EQ(r.code, 0);
+    auto asset = server::find_asset(std::string("schema/") + which + ".schema.json");
+    ASSERT_TRUE(asset);
+    EXPECT_EQ(json::parse(r.out), json::parse(*asset));
+  }
+  auto r = run("schema job");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+TEST_F(Cli, SolveUsageErrors) {
+  for (const char* args : {"solve", "solve a.json b.json", "solve --fast x.json"}) {
+    auto r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_TRUE(one_line(r.err)) << args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << args;
+  }
+}
+
+// ---------------------------------------------------------------- bad input: exit 2, one line
+
+struct bad_case {
+  const char* what;
+  const char* patch;     // merged into the minimal case
+  const char* expected;  // the whole stderr line, without the newline
+};
+
+TEST_F(Cli, BadInputIsOneLineNamingFieldAndRule) {
+  const bad_case cases[] = {
+      {"unknown airfoil type", R"({"airfoil": {"type": "naca6"}})",
+       "shearfoil: invalid case: /airfoil/type: must be one of naca4, joukowski, coordinates"},
+      {"unknown onset type", R"({"onset": {"type": "vortex"}})",
+       "shearfoil: invalid case: /onset/type: must be one of uniform, linear_shear, gaussian"},
+      {"odd panels", R"({"panels": 101})",
+       "shearfoil: invalid case: /panels: must be an even integer between 4 and 2000"},
+      {"absurd panels", R"({"panels": 1000000000})",
+       "shearfoil: invalid case: /panels: must be an even integer between 4 and 2000"},
+      {"RCP at 0.5", R"({"control_point": 0.5})", "shearfoil: invalid case: /control_point: must be > 0.5 and ≤ 1"},
+      {"negative speed", R"({"onset": {"speed": -10}})",
+       "shearfoil: invalid case: /onset/speed: must be > 0 and ≤ 10000"},
+      {"grid too large", R"({"domain": {"grid": 641}})",
+       "shearfoil: invalid case: /domain/grid: must be an integer between 5 and 321"},
+      {"missing airfoil", R"({"airfoil": null})", "shearfoil: invalid case: /airfoil: is required"},
+      {"unknown property", R"({"panles": 100})",
+       "shearfoil: invalid case: /panles: unknown property 'panles' (did you mean 'panels'?)"},
+      {"wrong type", R"({"alpha_deg": "4"})",
+       "shearfoil: invalid case: /alpha_deg: must be a number between -30 and 30"},
+      {"two errors", R"({"alpha_deg": 40, "panels": 7})",
+       "shearfoil: invalid case: /alpha_deg: must be between -30 and 30 (and 1 more)"},
+      {"bad .dat", R"({"airfoil": {"type": "coordinates", "code": null, "dat": "x\n1 0\n0 0\n0.5 zero\n"}})",
+       "shearfoil: invalid case: /airfoil/dat: line 4: expected two numbers, found \"0.5 zero\""},
+  };
+  for (const auto& c : cases) {
+    json doc = minimal_case();
+    doc.merge_patch(json::parse(c.patch));
+    auto r = solve(doc);
+    EXPECT_EQ(r.code, 2) << c.what;
+    EXPECT_EQ(r.out, "") << c.what;
+    EXPECT_TRUE(one_line(r.err)) << c.what << ": " << r.err;
+    EXPECT_EQ(r.err, std::string(c.expected) + "\n") << c.what;
+  }
+}
+
+TEST_F(Cli, BadInputOnStandardInput) {
+  auto path = write("stdin.json", R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"},
+                                      "panels": 3})");
+  auto r = run("solve -", path);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "shearfoil: invalid case: /panels: must be an even integer between 4 and 2000\n");
+}
+
+TEST_F(Cli, MalformedJsonNamesTheByteOffset) {
+  auto r = run("solve " + quote(write("bad.json", "{\"airfoil\": {\"type\": \"naca4\",, }")));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_THAT(r.err, StartsWith("shearfoil: malformed JSON in "));
+  EXPECT_THAT(r.err, HasSubstr("at byte 30:"));  // 1-based: the second comma
+
+  r = run("solve -", write("empty.json", ""));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("malformed JSON in standard input at byte"));
+
+  r = run("solve " + quote(write("trailing.json", minimal_case().dump() + " x")));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+TEST_F(Cli, UnreadableFile) {
+  auto r = run("solve " + quote((dir_ / "no-such-case.json").string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot read"));
+  EXPECT_THAT(r.err, HasSubstr("No such file or directory"));
+
+  r = run("solve " + quote(dir_.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+
+  // A newline in the file name does not break the one-line rule.
+  r = run("solve " + quote((dir_ / "two\nlines.json").string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+// ---------------------------------------------------------------- real solves (need the solver)
+
+TEST_F(Cli, UniformNaca0012AtZeroHasNoLift) {
+  json c = minimal_case();
+  auto r = solve(c);
+  SKIP_UNTIL_SOLVER(r);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  json j = parse_result(r);
+  EXPECT_LT(std::abs(j["cl"].get<double>()), 1e-3);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["case"], server::parse_case(c).normalized);
+  EXPECT_EQ(j["panels"]["x"].size(), 100u);
+  EXPECT_EQ(j["panels"]["nodes_x"].size(), 101u);
+  EXPECT_FALSE(j.contains("field"));
+}
+
+TEST_F(Cli, UniformNaca2412AtFourDegrees) {
+  json c = json::parse(R"({"airfoil": {"type": "naca4", "code": "2412"}, "alpha_deg": 4,
+                           "onset": {"type": "uniform", "speed": 1}})");
+  auto r = solve(c);
+  SKIP_UNTIL_SOLVER(r);
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = parse_result(r);
+  EXPECT_GT(j["cl"].get<double>(), 0.6);
+  EXPECT_LT(j["cl"].get<double>(), 0.75);
+  EXPECT_LT(j["zero_lift_angle_deg"].get<double>(), 0.0);
+
+  // The same case on standard input gives the same bytes; --pretty the same JSON.
+  auto s = run("solve -", write("stdin-2412.json", c.dump()));
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_EQ(s.out, r.out);
+  auto p = solve(c, "--pretty");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_GT(std::count(p.out.begin(), p.out.end(), '\n'), 10);
+  EXPECT_EQ(json::parse(p.out), j);
+}
+
+TEST_F(Cli, LinearShear) {
+  json c = json::parse(R"({"airfoil": {"type": "joukowski"}, "alpha_deg": 4,
+                           "onset": {"type": "linear_shear", "speed": 1, "shear": 0.2}})");
+  auto r = solve(c);
+  SKIP_UNTIL_SOLVER(r);
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = parse_result(r);
+  EXPECT_TRUE(std::isfinite(j["cl"].get<double>()));
+  EXPECT_GT(j["cl"].get<double>(), 0.0);
+  EXPECT_EQ(j["status"], "ok");
+}
+
+TEST_F(Cli, GaussianJetOnASmallGrid) {
+  json c = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "alpha_deg": 4,
+                           "onset": {"type": "gaussian", "speed": 1, "amplitude": 0.5, "width": 1},
+                           "domain": {"grid": 21}, "output": {"field": true}})");
+  auto r = solve(c);
+  SKIP_UNTIL_SOLVER(r);
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = parse_result(r);
+  EXPECT_TRUE(std::isfinite(j["cl"].get<double>()));
+  EXPECT_GT(j["iterations"].get<int>(), 0);
+  EXPECT_EQ(j["residual_history"].size(), j["iterations"].get<std::size_t>());
+  ASSERT_TRUE(j.contains("field"));
+  EXPECT_EQ(j["field"]["n"], 21);
+  EXPECT_EQ(j["field"]["x"].size(), 441u);
+  EXPECT_EQ(j["field"]["inside"].size(), 441u);
+}
+
+TEST_F(Cli, DraftOverAHeadwind) {
+  json c = json::parse(R"({"airfoil": {"type": "naca4", "code": "2412"},
+                           "onset": {"type": "uniform", "speed": 1},
+                           "draft": {"type": "cosine", "speed": 0.1, "direction": "down"},
+                           "domain": {"grid": 21}})");
+  auto r = solve(c);
+  SKIP_UNTIL_SOLVER(r);
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = parse_result(r);
+  EXPECT_TRUE(std::isfinite(j["cl"].get<double>()));
+  EXPECT_EQ(j["case"]["draft"]["type"], "cosine");
+}
+
+TEST_F(Cli, UserCoordinatesFromDatText) {
+  json c = {{"airfoil", {{"type", "coordinates"}, {"dat", small_lednicer_dat()}}},
+            {"onset", {{"type", "uniform"}}},
+            {"panels", 40}};
+  auto r = solve(c);
+  SKIP_UNTIL_SOLVER(r);
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = parse_result(r);
+  EXPECT_LT(std::abs(j["cl"].get<double>()), 0.05);  // a symmetric section at 0 degrees
+}
+
+// A valid case the solver cannot panel: exit 3, one line, the result on stdout.
+TEST_F(Cli, SolverFailureExitsThreeWithTheResult) {
+  json c = {{"airfoil", {{"type", "coordinates"}, {"points", {{1, 0}, {0.5, 0}, {0, 0}, {0.5, 0}, {1, 0}}}}},
+            {"onset", {{"type", "uniform"}}}};
+  auto r = solve(c);
+  SKIP_UNTIL_SOLVER(r);
+  ASSERT_EQ(r.code, 3) << r.err << r.out.substr(0, 200);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_THAT(r.err, StartsWith("shearfoil: solver failed: "));
+  json j = parse_result(r);
+  EXPECT_THAT(j["status"].get<std::string>(), ::testing::AnyOf("bad_geometry", "singular"));
+}
+
+}  // namespace
+}  // namespace shearfoil::contract_test
