@@ -34,6 +34,7 @@ struct service_config {
   int keep_alive_seconds = 2;
   int max_batch = 1000;
   int max_attempts = 3;
+  int busy_timeout_ms = 5000;  // SQLite busy_timeout: waiting on another process's write lock
   double lease_seconds = 30.0;
   double progress_interval_seconds = 0.2;
 };

@@ -121,6 +121,7 @@ nlohmann::json job_json(const job_record& r, bool with_case) {
     if (r.progress_residual && *r.progress_residual >= 0) j["progress"]["residual"] = *r.progress_residual;
   }
   if (r.status == job_status::failed) j["error"] = r.error;
+  if (!r.name.empty()) j["name"] = r.name;
   if (r.summary) {
     j["summary"] = {{"cl", r.summary->cl},       {"cd", r.summary->cd},
                     {"cm_le", r.summary->cm_le}, {"cm_c4", r.summary->cm_c4},
@@ -130,7 +131,12 @@ nlohmann::json job_json(const job_record& r, bool with_case) {
   j["links"] = links_for(r.id);
   if (with_case && !r.case_json.empty()) {
     auto c = nlohmann::json::parse(r.case_json, nullptr, false);
-    if (!c.is_discarded()) j["case"] = std::move(c);
+    if (!c.is_discarded()) {
+      if (j.contains("progress") && c.contains("iteration") && c["iteration"].is_object() &&
+          c["iteration"].contains("max"))
+        j["progress"]["max_iterations"] = c["iteration"]["max"];
+      j["case"] = std::move(c);
+    }
   }
   return j;
 }
@@ -428,25 +434,23 @@ class api {
     }
   }
 
-  // The priority from ?priority= (query) and/or a top-level "priority" member
-  // of a case (removed from the case). Appends to `errors` on a bad value.
-  bool take_priority(nlohmann::json& doc, const std::string& prefix, int& priority,
-                     std::vector<field_error>& errors) {
-    if (!doc.is_object()) return true;
-    auto it = doc.find("priority");
-    if (it == doc.end()) return true;
-    if (!it->is_number_integer() || it->get<long long>() < -max_priority || it->get<long long>() > max_priority) {
-      errors.push_back({prefix + "/priority", "must be an integer -" + std::to_string(max_priority) + ".." +
-                                                  std::to_string(max_priority)});
-      doc.erase(it);
-      return false;
-    }
-    priority = static_cast<int>(it->get<long long>());
-    doc.erase(it);
-    return true;
+  // The queue priority is the case's own "priority" member (schema: integer
+  // -100..100, ignored by the solver); ?priority= overrides it, and is written
+  // into the case so that the stored case says what was used.
+  static void apply_query_priority(nlohmann::json& doc, const std::optional<int>& priority) {
+    if (priority && doc.is_object()) doc["priority"] = *priority;
+  }
+  static int priority_of(const nlohmann::json& normalized) {
+    auto it = normalized.find("priority");
+    return it != normalized.end() && it->is_number_integer() ? it->get<int>() : 0;
+  }
+  static new_job job_of(const nlohmann::json& normalized) {
+    auto it = normalized.find("name");
+    return {normalized.dump(), priority_of(normalized),
+            it != normalized.end() && it->is_string() ? it->get<std::string>() : std::string()};
   }
 
-  bool query_priority(const Request& req, Response& res, int& priority) {
+  bool query_priority(const Request& req, Response& res, std::optional<int>& priority) {
     if (!req.has_param("priority")) return true;
     auto v = to_integer(req.get_param_value("priority"));
     if (!v || *v < -max_priority || *v > max_priority) {
@@ -496,22 +500,21 @@ class api {
   void submit_one(const Request& req, Response& res) {
     auto doc = parse_body(req, res);
     if (!doc) return;
-    int priority = 0;
+    std::optional<int> priority;
     if (!query_priority(req, res, priority)) return;
     std::optional<std::string> key;
     if (!idempotency_key(req, res, key)) return;
-    const std::string digest = request_digest("job\n" + std::to_string(priority) + "\n" + doc->dump());
+    apply_query_priority(*doc, priority);
+    const std::string digest = request_digest("job\n" + doc->dump());
 
-    std::vector<field_error> errors;
-    take_priority(*doc, "", priority, errors);
     parsed_case parsed = parse_case(*doc);
-    errors.insert(errors.end(), parsed.errors.begin(), parsed.errors.end());
-    if (!errors.empty() || !parsed.value) {
+    if (!parsed.errors.empty() || !parsed.value) {
+      auto errors = parsed.errors;
       if (errors.empty()) errors.push_back({"", "invalid case"});
       validation_problem(res, errors, "the case");
       return;
     }
-    const new_job job{parsed.normalized.dump(), priority};
+    const new_job job = job_of(parsed.normalized);
     std::optional<idempotency> idem;
     if (key) idem = idempotency{*key, digest};
     auto out = c_.store.submit(std::span<const new_job>(&job, 1), idem);
@@ -521,11 +524,13 @@ class api {
   void submit_batch(const Request& req, Response& res) {
     auto doc = parse_body(req, res);
     if (!doc) return;
-    int priority = 0;
+    std::optional<int> priority;
     if (!query_priority(req, res, priority)) return;
     std::optional<std::string> key;
     if (!idempotency_key(req, res, key)) return;
-    const std::string digest = request_digest("batch\n" + std::to_string(priority) + "\n" + doc->dump());
+    if (doc->is_array())
+      for (auto& item : *doc) apply_query_priority(item, priority);
+    const std::string digest = request_digest("batch\n" + doc->dump());
 
     std::vector<field_error> errors;
     if (!doc->is_array() || doc->empty() || static_cast<int>(doc->size()) > c_.config.max_batch) {
@@ -537,13 +542,10 @@ class api {
     jobs.reserve(doc->size());
     for (std::size_t i = 0; i < doc->size(); ++i) {
       const std::string prefix = "/" + std::to_string(i);
-      int p = priority;
-      nlohmann::json& item = (*doc)[i];
-      take_priority(item, prefix, p, errors);
-      parsed_case parsed = parse_case(item);
+      parsed_case parsed = parse_case((*doc)[i]);
       for (auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.message});
       if (parsed.errors.empty() && !parsed.value) errors.push_back({prefix, "invalid case"});
-      if (errors.empty()) jobs.push_back({parsed.normalized.dump(), p});
+      if (errors.empty()) jobs.push_back(job_of(parsed.normalized));
     }
     if (!errors.empty()) {
       validation_problem(res, errors, "the batch");
@@ -854,10 +856,16 @@ void install_api(httplib::Server& server, api_context ctx) {
 
   server.set_pre_routing_handler([handler](const Request& req, Response& res) {
     request_start = steady::now();
-    static const char* const routed[] = {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"};
-    for (const char* m : routed)
-      if (req.method == m) return httplib::Server::HandlerResponse::Unhandled;
-    handler->handle(req, res);  // CONNECT, TRACE, ...: 404 or 405 from the router
+    // httplib reads a POST/PUT/PATCH body until the connection closes when it
+    // has neither Content-Length nor Transfer-Encoding (`curl -X POST`
+    // without data): answer those now, with an empty body, instead of after
+    // the read timeout. Methods with no handler table (CONNECT, TRACE) too.
+    const bool body_method = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
+    const bool framed = req.has_header("Content-Length") || req.has_header("Transfer-Encoding");
+    const bool table = body_method || req.method == "GET" || req.method == "HEAD" || req.method == "DELETE" ||
+                       req.method == "OPTIONS";
+    if (table && (!body_method || framed)) return httplib::Server::HandlerResponse::Unhandled;
+    handler->handle(req, res);
     return httplib::Server::HandlerResponse::Handled;
   });
   server.Get(".*", route_all);

@@ -39,6 +39,7 @@ CREATE TABLE IF NOT EXISTS jobs (
   cl REAL, cd REAL, cm_le REAL, cm_c4 REAL, converged INTEGER, iterations INTEGER,
   solve_ms           REAL,
   error              TEXT,
+  name               TEXT,
   case_json          TEXT    NOT NULL
 );
 CREATE INDEX IF NOT EXISTS jobs_queue ON jobs (priority DESC, id) WHERE status = 'queued';
@@ -60,7 +61,7 @@ CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT) WITHOUT ROWID
 #define JOB_COLUMNS                                                                     \
   "id, status, priority, attempts, created_ms, updated_ms, started_ms, finished_ms, "   \
   "cancel_requested, progress_iteration, progress_residual, cl, cd, cm_le, cm_c4, "     \
-  "converged, iterations, solve_ms, error"
+  "converged, iterations, solve_ms, error, name"
 
 [[noreturn]] void throw_sqlite(sqlite3* db, int rc, std::string_view what) {
   std::string message(what);
@@ -178,7 +179,8 @@ job_record read_record(const statement& s, bool with_case) {
   }
   if (!s.is_null(17)) r.solve_ms = s.f64(17);
   r.error = s.text(18);
-  if (with_case) r.case_json = s.text(19);
+  r.name = s.text(19);
+  if (with_case) r.case_json = s.text(20);
   return r;
 }
 
@@ -353,10 +355,12 @@ submit_outcome job_store::submit(std::span<const new_job> jobs, const std::optio
       }
     }
     auto ins = c.prepare(
-        "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json) "
-        "VALUES ('queued', ?1, ?2, ?2, ?3)");
+        "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json, name) "
+        "VALUES ('queued', ?1, ?2, ?2, ?3, ?4)");
     for (const auto& j : jobs) {
       ins.bind(1, j.priority).bind(2, now).bind(3, j.case_json);
+      if (j.name.empty()) ins.bind_null(4);
+      else ins.bind(4, j.name);
       ins.run();
       out.ids.push_back(sqlite3_last_insert_rowid(c.db));
       ins.reset();
@@ -376,12 +380,15 @@ submit_outcome job_store::submit(std::span<const new_job> jobs, const std::optio
 
 std::optional<claimed_job> job_store::claim(std::string_view owner, std::int64_t lease_ms) {
   const auto now = now_ms();
+  // INDEXED BY: left to itself the planner may prefer (status, id) and sort
+  // every queued job; the partial index yields the next job directly.
   return write("claim", [&](connection& c) -> std::optional<claimed_job> {
     auto s = c.prepare(
         "UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
         "started_ms = ?3, updated_ms = ?3, attempts = attempts + 1, "
         "progress_iteration = NULL, progress_residual = NULL "
-        "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' ORDER BY priority DESC, id LIMIT 1) "
+        "WHERE id = (SELECT id FROM jobs INDEXED BY jobs_queue WHERE status = 'queued' "
+        "            ORDER BY priority DESC, id LIMIT 1) "
         "RETURNING id, case_json, attempts");
     s.bind(1, owner).bind(2, now + lease_ms).bind(3, now);
     std::optional<claimed_job> job;

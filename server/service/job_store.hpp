@@ -75,6 +75,7 @@ struct job_record {
   std::optional<int> progress_iteration;
   std::optional<double> progress_residual;
   std::string error;                      // non-empty for failed jobs
+  std::string name;                       // the case's optional "name"
   std::optional<result_summary> summary;  // succeeded jobs
   std::optional<double> solve_ms;         // wall time of the solve, succeeded jobs
   std::string case_json;                  // only when asked for (get(..., true))
@@ -83,6 +84,7 @@ struct job_record {
 struct new_job {
   std::string case_json;  // the normalised case document
   int priority = 0;       // higher runs first; ties run oldest first
+  std::string name;       // the case's "name", shown in listings
 };
 
 // Idempotency-Key of a submission and a digest of the request it came with.

@@ -76,6 +76,7 @@ int service_app::start() {
   lock_ = std::make_unique<file_lock>(config_.db_path);
   store_options so;
   so.path = config_.db_path;
+  so.busy_timeout_ms = config_.busy_timeout_ms;
   store_ = std::make_unique<job_store>(so);
   if (int n = store_->recover_abandoned(config_.max_attempts); n > 0)
     log_event(spdlog::level::warn, "requeued jobs left running by a previous process",

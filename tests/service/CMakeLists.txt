@@ -1,0 +1,31 @@
+# Service tests: the job store on a real SQLite file, the units of the service
+# (config, Cp output, logs, metrics), and the HTTP API against the real server
+# on 127.0.0.1 (in-process on an ephemeral port, or `shearfoil serve` as a
+# subprocess for the crash and shutdown tests).
+set(_service_test_defs SHEARFOIL_EXE="$<TARGET_FILE:shearfoil>")
+
+shearfoil_add_test(service_job_store_test
+  SOURCES job_store_test.cpp
+  LIBS shearfoil_service)
+
+shearfoil_add_test(service_units_test
+  SOURCES units_test.cpp
+  LIBS shearfoil_service)
+
+shearfoil_add_test(service_api_test
+  SOURCES api_test.cpp
+  LIBS shearfoil_service)
+
+shearfoil_add_test(service_fuzz_test
+  SOURCES fuzz_test.cpp
+  LIBS shearfoil_service)
+
+shearfoil_add_test(service_process_test
+  SOURCES process_test.cpp
+  LIBS shearfoil_service)
+
+foreach(t service_job_store_test service_units_test service_api_test service_fuzz_test service_process_test)
+  target_compile_definitions(${t} PRIVATE ${_service_test_defs})
+endforeach()
+# The crash and shutdown tests run the real executable.
+add_dependencies(service_process_test shearfoil)

@@ -1,0 +1,445 @@
+// The job store against a real SQLite file in a temporary directory: claims,
+// completion, recovery, idempotency, pagination, and faults (SQLITE_BUSY from
+// a competing connection, a full disk, failures injected before and at commit).
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <atomic>
+#include <set>
+#include <thread>
+
+#include "service/job_store.hpp"
+#include "service_test_support.hpp"
+
+namespace shearfoil::server {
+namespace {
+
+using testing::temp_dir;
+
+std::vector<new_job> make_jobs(int n, int priority = 0) {
+  std::vector<new_job> jobs;
+  for (int i = 0; i < n; ++i) jobs.push_back({"{\"n\":" + std::to_string(i) + "}", priority});
+  return jobs;
+}
+
+std::int64_t submit_one(job_store& s, const std::string& text = "{}", int priority = 0) {
+  new_job j{text, priority};
+  return s.submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
+}
+
+// Runs one query on a raw connection and returns the first column of each row.
+std::vector<std::string> query(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  std::vector<std::string> rows;
+  sqlite3_exec(
+      db, sql.c_str(),
+      [](void* out, int, char** values, char**) {
+        static_cast<std::vector<std::string>*>(out)->push_back(values[0] ? values[0] : "NULL");
+        return 0;
+      },
+      &rows, nullptr);
+  sqlite3_close(db);
+  return rows;
+}
+
+std::string plan(const std::string& path, const std::string& sql) {
+  std::string all;
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_exec(
+      db, ("EXPLAIN QUERY PLAN " + sql).c_str(),
+      [](void* out, int n, char** values, char**) {
+        *static_cast<std::string*>(out) += std::string(values[n - 1] ? values[n - 1] : "") + "\n";
+        return 0;
+      },
+      &all, nullptr);
+  sqlite3_close(db);
+  return all;
+}
+
+class JobStore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    options.path = dir.file("jobs.db");
+    store = std::make_unique<job_store>(options);
+  }
+  temp_dir dir;
+  store_options options;
+  std::unique_ptr<job_store> store;
+};
+
+TEST_F(JobStore, CreatesWalDatabaseWithIndexesTheQueriesUse) {
+  EXPECT_EQ(query(options.path, "PRAGMA journal_mode"), std::vector<std::string>{"wal"});
+  // The claim's subquery walks the partial queue index; listings by status use
+  // (status, id); unfiltered listings walk the rowid backwards.
+  const auto claim = plan(options.path,
+                          "SELECT id FROM jobs INDEXED BY jobs_queue WHERE status = 'queued' "
+                          "ORDER BY priority DESC, id LIMIT 1");
+  EXPECT_NE(claim.find("jobs_queue"), std::string::npos) << claim;
+  EXPECT_EQ(claim.find("TEMP B-TREE"), std::string::npos) << claim;
+  const auto by_status = plan(options.path,
+                              "SELECT id FROM jobs WHERE status = 'succeeded' AND id < 5 ORDER BY id DESC LIMIT 51");
+  EXPECT_NE(by_status.find("jobs_status"), std::string::npos) << by_status;
+  EXPECT_EQ(by_status.find("TEMP B-TREE"), std::string::npos) << by_status;
+  const auto all = plan(options.path, "SELECT id FROM jobs WHERE id < 5 ORDER BY id DESC LIMIT 51");
+  EXPECT_EQ(all.find("SCAN jobs\n"), std::string::npos) << all;
+  EXPECT_EQ(all.find("TEMP B-TREE"), std::string::npos) << all;
+}
+
+TEST_F(JobStore, SubmitGetAndPersistAcrossReopen) {
+  auto out = store->submit(make_jobs(3), std::nullopt);
+  ASSERT_EQ(out.outcome, submit_outcome::created);
+  ASSERT_EQ(out.ids.size(), 3u);
+  EXPECT_LT(out.ids[0], out.ids[1]);
+  auto r = store->get(out.ids[1], true);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, job_status::queued);
+  EXPECT_EQ(r->case_json, "{\"n\":1}");
+  EXPECT_EQ(r->attempts, 0);
+  EXPECT_FALSE(store->get(9999));
+  store.reset();
+  store = std::make_unique<job_store>(options);
+  EXPECT_EQ(store->counts()[job_status::queued], 3);
+}
+
+TEST_F(JobStore, ClaimsHighestPriorityThenOldest) {
+  auto low = submit_one(*store, "{}", 0);
+  auto high1 = submit_one(*store, "{}", 5);
+  auto high2 = submit_one(*store, "{}", 5);
+  auto neg = submit_one(*store, "{}", -3);
+  std::vector<std::int64_t> order;
+  while (auto j = store->claim("w", 60000)) order.push_back(j->id);
+  EXPECT_EQ(order, (std::vector<std::int64_t>{high1, high2, low, neg}));
+}
+
+TEST_F(JobStore, ClaimTakesALeaseAndCompleteWritesExactlyOneResult) {
+  auto id = submit_one(*store, "{\"case\":1}");
+  auto j = store->claim("owner-a", 60000);
+  ASSERT_TRUE(j);
+  EXPECT_EQ(j->id, id);
+  EXPECT_EQ(j->case_json, "{\"case\":1}");
+  EXPECT_EQ(j->attempts, 1);
+  EXPECT_FALSE(store->claim("owner-b", 60000));  // nothing else queued
+  auto r = store->get(id);
+  EXPECT_EQ(r->status, job_status::running);
+  EXPECT_TRUE(r->started_ms);
+
+  EXPECT_TRUE(store->record_progress(id, "owner-a", 3, 1e-3));
+  EXPECT_FALSE(store->record_progress(id, "owner-b", 4, 1e-4));  // not the lease holder
+  r = store->get(id);
+  EXPECT_EQ(r->progress_iteration, 3);
+  EXPECT_DOUBLE_EQ(*r->progress_residual, 1e-3);
+
+  EXPECT_FALSE(store->complete(id, "owner-b", "{}", {}, 1.0));
+  result_summary m{0.5, 0.001, -0.1, -0.02, true, 3};
+  EXPECT_TRUE(store->complete(id, "owner-a", "{\"cl\":0.5}", m, 1.5));
+  EXPECT_FALSE(store->complete(id, "owner-a", "{\"cl\":0.6}", m, 1.5));  // already done
+  EXPECT_FALSE(store->fail(id, "owner-a", "late"));
+  r = store->get(id);
+  EXPECT_EQ(r->status, job_status::succeeded);
+  ASSERT_TRUE(r->summary);
+  EXPECT_DOUBLE_EQ(r->summary->cl, 0.5);
+  EXPECT_EQ(store->result(id), "{\"cl\":0.5}");
+  EXPECT_EQ(query(options.path, "SELECT count(*) FROM results"), std::vector<std::string>{"1"});
+}
+
+TEST_F(JobStore, FailAndCancelFinishOnlyUnderTheLease) {
+  auto a = submit_one(*store);
+  auto b = submit_one(*store);
+  ASSERT_EQ(store->claim("w", 60000)->id, a);
+  ASSERT_EQ(store->claim("w", 60000)->id, b);
+  EXPECT_TRUE(store->fail(a, "w", "bad_geometry: panels cross"));
+  EXPECT_EQ(store->get(a)->status, job_status::failed);
+  EXPECT_EQ(store->get(a)->error, "bad_geometry: panels cross");
+  EXPECT_FALSE(store->result(a));
+  EXPECT_TRUE(store->finish_canceled(b, "w"));
+  EXPECT_EQ(store->get(b)->status, job_status::canceled);
+}
+
+TEST_F(JobStore, TwoConnectionsAndTwoStoresClaimWithoutDuplicates) {
+  store->submit(make_jobs(2000), std::nullopt);
+  job_store other(options);  // a second store on the same file, like another process
+  std::vector<std::int64_t> got[4];
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      job_store& s = t % 2 ? other : *store;
+      const std::string owner = "w" + std::to_string(t);
+      while (auto j = s.claim(owner, 60000)) {
+        got[t].push_back(j->id);
+        ASSERT_TRUE(s.complete(j->id, owner, "{}", {}, 0.1));
+      }
+    });
+  for (auto& t : threads) t.join();
+  std::set<std::int64_t> all;
+  std::size_t total = 0;
+  for (auto& g : got) {
+    total += g.size();
+    all.insert(g.begin(), g.end());
+  }
+  EXPECT_EQ(total, 2000u);
+  EXPECT_EQ(all.size(), 2000u);
+  EXPECT_EQ(store->counts()[job_status::succeeded], 2000);
+  EXPECT_EQ(query(options.path, "SELECT count(*) FROM results"), std::vector<std::string>{"2000"});
+}
+
+TEST_F(JobStore, RecoveryRequeuesAbandonedJobsAndFailsThemAfterThreeAttempts) {
+  auto id = submit_one(*store);
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    auto j = store->claim("dead-process", 60000);
+    ASSERT_TRUE(j);
+    EXPECT_EQ(j->attempts, attempt);
+    EXPECT_EQ(store->recover_abandoned(3), 1);  // "restart"
+    auto r = store->get(id);
+    if (attempt < 3) {
+      EXPECT_EQ(r->status, job_status::queued);
+      EXPECT_EQ(r->attempts, attempt);
+      EXPECT_FALSE(r->started_ms);
+    } else {
+      EXPECT_EQ(r->status, job_status::failed);
+      EXPECT_NE(r->error.find("abandoned after 3 attempts"), std::string::npos) << r->error;
+      EXPECT_TRUE(r->finished_ms);
+    }
+  }
+  EXPECT_EQ(store->recover_abandoned(3), 0);
+  EXPECT_FALSE(store->claim("w", 60000));
+}
+
+TEST_F(JobStore, RecoveryCancelsAJobWhoseCancelWasRequested) {
+  auto id = submit_one(*store);
+  ASSERT_TRUE(store->claim("dead", 60000));
+  EXPECT_EQ(store->cancel(id), cancel_outcome::requested);
+  EXPECT_EQ(store->recover_abandoned(3), 1);
+  EXPECT_EQ(store->get(id)->status, job_status::canceled);
+}
+
+TEST_F(JobStore, ExpiredLeasesAreRequeuedAndLiveOnesAreNot) {
+  std::atomic<std::int64_t> now{1'000'000};
+  options.clock = [&] { return now.load(); };
+  store = std::make_unique<job_store>(options);
+  auto a = submit_one(*store);
+  auto b = submit_one(*store);
+  ASSERT_EQ(store->claim("stuck", 1000)->id, a);
+  ASSERT_EQ(store->claim("alive", 5000)->id, b);
+  now += 2000;
+  EXPECT_TRUE(store->renew_lease(b, "alive", 5000));
+  EXPECT_FALSE(store->renew_lease(a, "alive", 5000));
+  EXPECT_EQ(store->recover_expired(3), 1);
+  EXPECT_EQ(store->get(a)->status, job_status::queued);
+  EXPECT_EQ(store->get(b)->status, job_status::running);
+  // The worker that lost its lease can no longer finish the job.
+  EXPECT_FALSE(store->complete(a, "stuck", "{}", {}, 1));
+  EXPECT_FALSE(store->result(a));
+}
+
+TEST_F(JobStore, ReleaseGivesTheAttemptBack) {
+  auto id = submit_one(*store);
+  ASSERT_TRUE(store->claim("w", 60000));
+  EXPECT_TRUE(store->release(id, "w"));
+  auto r = store->get(id);
+  EXPECT_EQ(r->status, job_status::queued);
+  EXPECT_EQ(r->attempts, 0);
+  EXPECT_FALSE(store->release(id, "w"));
+}
+
+TEST_F(JobStore, IdempotencyKeyReplaysOrConflicts) {
+  idempotency key{"k-1", "hash-a"};
+  auto first = store->submit(make_jobs(2), key);
+  ASSERT_EQ(first.outcome, submit_outcome::created);
+  auto again = store->submit(make_jobs(2), key);
+  EXPECT_EQ(again.outcome, submit_outcome::replayed);
+  EXPECT_EQ(again.ids, first.ids);
+  auto different = store->submit(make_jobs(1), idempotency{"k-1", "hash-b"});
+  EXPECT_EQ(different.outcome, submit_outcome::conflict);
+  EXPECT_EQ(store->counts()[job_status::queued], 2);
+  auto other_key = store->submit(make_jobs(1), idempotency{"k-2", "hash-a"});
+  EXPECT_EQ(other_key.outcome, submit_outcome::created);
+  EXPECT_EQ(store->counts()[job_status::queued], 3);
+}
+
+TEST_F(JobStore, ConcurrentSubmissionsWithOneKeyCreateOneJob) {
+  std::vector<std::thread> threads;
+  std::atomic<int> created{0}, replayed{0};
+  for (int t = 0; t < 8; ++t)
+    threads.emplace_back([&] {
+      auto out = store->submit(make_jobs(1), idempotency{"same", "h"});
+      (out.outcome == submit_outcome::created ? created : replayed)++;
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(created, 1);
+  EXPECT_EQ(replayed, 7);
+  EXPECT_EQ(store->counts()[job_status::queued], 1);
+}
+
+TEST_F(JobStore, PaginationVisitsEveryJobOnceNewestFirstEvenWhileJobsArrive) {
+  store->submit(make_jobs(237), std::nullopt);
+  std::vector<std::int64_t> seen;
+  std::optional<std::int64_t> before;
+  int pages = 0;
+  do {
+    auto page = store->list(std::nullopt, 50, before);
+    for (auto& r : page.jobs) seen.push_back(r.id);
+    before = page.next_before;
+    ++pages;
+    submit_one(*store);  // newer jobs do not disturb the walk back in time
+  } while (before);
+  EXPECT_EQ(pages, 5);
+  ASSERT_EQ(seen.size(), 237u);
+  EXPECT_TRUE(std::is_sorted(seen.rbegin(), seen.rend()));
+  EXPECT_EQ(std::set<std::int64_t>(seen.begin(), seen.end()).size(), 237u);
+  // Exactly a page: no next cursor.
+  auto full = store->list(std::nullopt, 50, seen[49] + 1);
+  EXPECT_EQ(full.jobs.size(), 50u);
+  auto last = store->list(std::nullopt, 50, seen[236] + 1);
+  EXPECT_EQ(last.jobs.size(), 1u);
+  EXPECT_FALSE(last.next_before);
+}
+
+TEST_F(JobStore, ListingFiltersByStatus) {
+  store->submit(make_jobs(10), std::nullopt);
+  for (int i = 0; i < 4; ++i) {
+    auto j = store->claim("w", 60000);
+    store->complete(j->id, "w", "{}", {}, 1);
+  }
+  auto page = store->list(job_status::succeeded, 3, std::nullopt);
+  EXPECT_EQ(page.jobs.size(), 3u);
+  EXPECT_TRUE(page.next_before);
+  auto rest = store->list(job_status::succeeded, 3, page.next_before);
+  EXPECT_EQ(rest.jobs.size(), 1u);
+  EXPECT_FALSE(rest.next_before);
+  for (auto& r : rest.jobs) EXPECT_EQ(r.status, job_status::succeeded);
+  EXPECT_EQ(store->list(job_status::queued, 50, std::nullopt).jobs.size(), 6u);
+  auto counts = store->counts();
+  EXPECT_EQ(counts[job_status::queued], 6);
+  EXPECT_EQ(counts[job_status::succeeded], 4);
+  EXPECT_EQ(counts[job_status::failed], 0);
+}
+
+TEST_F(JobStore, CancelAndRemoveFollowTheJobsState) {
+  auto queued = submit_one(*store);
+  auto running = submit_one(*store);
+  auto done = submit_one(*store);
+  EXPECT_EQ(store->cancel(queued), cancel_outcome::canceled);
+  EXPECT_EQ(store->get(queued)->status, job_status::canceled);
+  EXPECT_EQ(store->cancel(queued), cancel_outcome::already_canceled);
+  ASSERT_EQ(store->claim("w", 60000)->id, running);
+  ASSERT_EQ(store->claim("w", 60000)->id, done);
+  store->complete(done, "w", "{}", {}, 1);
+  EXPECT_EQ(store->cancel(running), cancel_outcome::requested);
+  EXPECT_TRUE(store->cancel_requested(running));
+  EXPECT_EQ(store->get(running)->status, job_status::running);
+  EXPECT_EQ(store->cancel(done), cancel_outcome::finished);
+  EXPECT_EQ(store->cancel(12345), cancel_outcome::not_found);
+
+  job_status st{};
+  EXPECT_EQ(store->remove(running, &st), remove_outcome::not_finished);
+  EXPECT_EQ(st, job_status::running);
+  EXPECT_EQ(store->remove(done), remove_outcome::removed);
+  EXPECT_FALSE(store->get(done));
+  EXPECT_FALSE(store->result(done));
+  EXPECT_EQ(store->remove(done), remove_outcome::not_found);
+  EXPECT_EQ(store->remove(queued), remove_outcome::removed);
+}
+
+// ------------------------------------------------------------------ faults
+
+TEST_F(JobStore, InjectedBusyBeforeSubmitLeavesNothingBehind) {
+  std::atomic<int> fail_next{SQLITE_BUSY};
+  options.fault = [&](std::string_view op) { return op == "submit" ? fail_next.exchange(SQLITE_OK) : SQLITE_OK; };
+  store = std::make_unique<job_store>(options);
+  try {
+    store->submit(make_jobs(5), std::nullopt);
+    FAIL() << "expected store_error";
+  } catch (const store_error& e) {
+    EXPECT_TRUE(e.busy());
+  }
+  EXPECT_EQ(store->counts()[job_status::queued], 0);
+  EXPECT_EQ(store->submit(make_jobs(5), std::nullopt).ids.size(), 5u);  // the store still works
+}
+
+TEST_F(JobStore, FailureAtCommitRollsTheWholeBatchBack) {
+  std::atomic<int> fail_next{SQLITE_FULL};
+  options.fault = [&](std::string_view op) {
+    return op == "commit:submit" ? fail_next.exchange(SQLITE_OK) : SQLITE_OK;
+  };
+  store = std::make_unique<job_store>(options);
+  EXPECT_THROW(store->submit(make_jobs(50), idempotency{"key", "h"}), store_error);
+  EXPECT_EQ(query(options.path, "SELECT count(*) FROM jobs"), std::vector<std::string>{"0"});
+  EXPECT_EQ(query(options.path, "SELECT count(*) FROM idempotency"), std::vector<std::string>{"0"});
+  // The key was not consumed by the failed attempt.
+  EXPECT_EQ(store->submit(make_jobs(50), idempotency{"key", "h"}).outcome, submit_outcome::created);
+}
+
+TEST_F(JobStore, DiskFullAtCompletionKeepsTheJobRunningUntilARetrySucceeds) {
+  std::atomic<int> fail_next{SQLITE_OK};
+  options.fault = [&](std::string_view op) {
+    return op == "commit:complete" ? fail_next.exchange(SQLITE_OK) : SQLITE_OK;
+  };
+  store = std::make_unique<job_store>(options);
+  auto id = submit_one(*store);
+  ASSERT_TRUE(store->claim("w", 60000));
+  fail_next = SQLITE_FULL;
+  try {
+    store->complete(id, "w", "{\"r\":1}", {}, 1);
+    FAIL() << "expected store_error";
+  } catch (const store_error& e) {
+    EXPECT_TRUE(e.disk_full());
+  }
+  EXPECT_EQ(store->get(id)->status, job_status::running);
+  EXPECT_FALSE(store->result(id));
+  EXPECT_TRUE(store->complete(id, "w", "{\"r\":1}", {}, 1));
+  EXPECT_EQ(store->result(id), "{\"r\":1}");
+}
+
+TEST_F(JobStore, RealBusyFromAnotherConnectionSurfacesAsBusyAndClears) {
+  options.busy_timeout_ms = 100;
+  store = std::make_unique<job_store>(options);
+  sqlite3* other = nullptr;
+  ASSERT_EQ(sqlite3_open(options.path.c_str(), &other), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(other, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    submit_one(*store);
+    FAIL() << "expected store_error";
+  } catch (const store_error& e) {
+    EXPECT_TRUE(e.busy()) << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+  // Readers are not blocked by the writer (WAL).
+  EXPECT_EQ(store->counts()[job_status::queued], 0);
+  sqlite3_exec(other, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(other);
+  EXPECT_GT(submit_one(*store), 0);
+}
+
+TEST_F(JobStore, RealDiskFullFailsCleanlyAndKeepsTheDatabaseIntact) {
+  store.reset();
+  options.max_page_count = 40;  // 40 pages of 4 KiB: a tiny "disk"
+  store = std::make_unique<job_store>(options);
+  const std::string big = "{\"pad\":\"" + std::string(3000, 'x') + "\"}";
+  int accepted = 0;
+  bool full = false;
+  for (int i = 0; i < 200 && !full; ++i) {
+    try {
+      submit_one(*store, big);
+      ++accepted;
+    } catch (const store_error& e) {
+      EXPECT_TRUE(e.disk_full()) << e.what();
+      full = true;
+    }
+  }
+  ASSERT_TRUE(full);
+  ASSERT_GT(accepted, 0);
+  EXPECT_EQ(store->counts()[job_status::queued], accepted);
+  store.reset();
+  EXPECT_EQ(query(options.path, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
+  // With room again, the same file takes new work.
+  options.max_page_count.reset();
+  store = std::make_unique<job_store>(options);
+  EXPECT_GT(submit_one(*store, big), 0);
+}
+
+}  // namespace
+}  // namespace shearfoil::server

@@ -1,0 +1,242 @@
+// Units of the service that need no server: configuration, Cp CSV and SVG,
+// JSON log lines, Prometheus text, pagination cursors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "service/config.hpp"
+#include "service/cp_output.hpp"
+#include "service/http_api.hpp"
+#include "service/logging.hpp"
+#include "service/metrics.hpp"
+#include "xml_check.hpp"
+
+namespace shearfoil::server {
+namespace {
+
+using nlohmann::json;
+
+config_result parse(std::vector<const char*> args, std::map<std::string, std::string> env = {}) {
+  return parse_config(static_cast<int>(args.size()), args.data(), [env](const char* name) -> const char* {
+    auto it = env.find(name);
+    return it == env.end() ? nullptr : it->second.c_str();
+  });
+}
+
+TEST(Config, DefaultsMatchTheIssue) {
+  auto r = parse({});
+  ASSERT_TRUE(r.config) << r.error;
+  EXPECT_EQ(r.config->port, 8080);
+  EXPECT_EQ(r.config->bind, "127.0.0.1");
+  EXPECT_EQ(r.config->db_path, "./shearfoil.db");
+  EXPECT_EQ(r.config->workers, 2);
+  EXPECT_TRUE(r.config->api_token.empty());
+}
+
+TEST(Config, EnvironmentThenFlagsWhichWin) {
+  auto r = parse({"--port", "9000", "--db=/tmp/x.db", "--api-token", "s3cret"},
+                 {{"SHEARFOIL_PORT", "7000"}, {"SHEARFOIL_BIND", "0.0.0.0"}, {"SHEARFOIL_WORKERS", "1"},
+                  {"SHEARFOIL_GRACE", "2.5"}, {"SHEARFOIL_MAX_BODY", "4096"}});
+  ASSERT_TRUE(r.config) << r.error;
+  EXPECT_EQ(r.config->port, 9000);
+  EXPECT_EQ(r.config->bind, "0.0.0.0");
+  EXPECT_EQ(r.config->db_path, "/tmp/x.db");
+  EXPECT_EQ(r.config->workers, 1);
+  EXPECT_DOUBLE_EQ(r.config->grace_seconds, 2.5);
+  EXPECT_EQ(r.config->max_body, 4096u);
+  EXPECT_EQ(r.config->api_token, "s3cret");
+}
+
+TEST(Config, WorkersAreCappedAtTwo) {
+  auto r = parse({"--workers", "8"});
+  ASSERT_TRUE(r.config);
+  EXPECT_EQ(r.config->workers, 2);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("capped"), std::string::npos);
+}
+
+TEST(Config, BadValuesNameTheFlag) {
+  for (auto args : std::vector<std::vector<const char*>>{
+           {"--port", "70000"}, {"--port", "x"}, {"--workers", "0"}, {"--grace", "-1"},
+           {"--max-body", "12"}, {"--bogus"}, {"--db"}, {"--http-threads", "1"}}) {
+    auto r = parse(args);
+    EXPECT_FALSE(r.config) << args[0];
+    EXPECT_NE(r.error.find(args[0]), std::string::npos) << r.error;
+  }
+  EXPECT_TRUE(parse({"--help"}).help);
+}
+
+cp_distribution sample_cp() {
+  // A cambered section's shape: suction peak near the upper leading edge.
+  cp_distribution cp;
+  for (int i = 0; i < 40; ++i) {
+    double x = 0.5 * (1 - std::cos(M_PI * (i + 0.5) / 40));
+    cp.upper.x.push_back(x);
+    cp.upper.y.push_back(0.06 * std::sqrt(x) * (1 - x));
+    cp.upper.cp.push_back(-1.8 * std::exp(-12 * x) - 0.3 * (1 - x));
+    cp.lower.x.push_back(x);
+    cp.lower.y.push_back(-0.04 * std::sqrt(x) * (1 - x));
+    cp.lower.cp.push_back(0.9 * std::exp(-20 * x) + 0.05 * (1 - x));
+  }
+  return cp;
+}
+
+TEST(CpOutput, ReadsTheResultsSurfaceArrays) {
+  json result = {{"surface",
+                  {{"upper", {{"x", {0.1, 0.5}}, {"y", {0.05, 0.04}}, {"cp", {-1.0, -0.2}}}},
+                   {"lower", {{"x", {0.1, 0.5}}, {"y", {-0.05, -0.04}}, {"cp", {0.3, 0.1}}}}}}};
+  auto cp = cp_from_result(result);
+  ASSERT_TRUE(cp);
+  EXPECT_EQ(cp->upper.cp, (std::vector<double>{-1.0, -0.2}));
+  EXPECT_EQ(cp_json(*cp)["lower"]["y"], json({-0.05, -0.04}));
+  result["surface"]["upper"]["cp"] = {1.0};
+  EXPECT_FALSE(cp_from_result(result));  // lengths disagree
+  EXPECT_FALSE(cp_from_result(json::object()));
+}
+
+TEST(CpOutput, CsvHasAHeaderAndOneExactRowPerPoint) {
+  auto cp = sample_cp();
+  std::istringstream in(cp_csv(cp));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "surface,x,y,cp\r");
+  int upper = 0, lower = 0;
+  std::size_t i = 0;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 4u) << line;
+    const auto& curve = cells[0] == "upper" ? cp.upper : cp.lower;
+    std::size_t k = cells[0] == "upper" ? i : i - cp.upper.x.size();
+    EXPECT_EQ(std::stod(cells[1]), curve.x[k]);  // round-trip exact
+    EXPECT_EQ(std::stod(cells[3]), curve.cp[k]);
+    (cells[0] == "upper" ? upper : lower)++;
+    ++i;
+  }
+  EXPECT_EQ(upper, 40);
+  EXPECT_EQ(lower, 40);
+}
+
+TEST(CpOutput, SvgIsWellFormedWithAxesTicksLabelsAndMinusCpUp) {
+  auto cp = sample_cp();
+  const std::string svg = cp_svg(cp, "Job <1> & \"friends\"", "Cl = 0.5");
+  auto doc = testing::parse_xml(svg);
+  ASSERT_TRUE(doc.error.empty()) << doc.error;
+  EXPECT_EQ(doc.elements[0].name, "svg");
+  EXPECT_EQ(doc.elements[0].attributes["xmlns"], "http://www.w3.org/2000/svg");
+  std::map<std::string, int> by_id;
+  for (int k = 0; k < static_cast<int>(doc.elements.size()); ++k)
+    if (doc.elements[k].attributes.count("id")) by_id[doc.elements[k].attributes["id"]] = k;
+  for (const char* id : {"x-axis", "y-axis", "upper", "lower", "legend"}) EXPECT_TRUE(by_id.count(id)) << id;
+  int x_labels = 0, y_labels = 0, polylines_upper = 0;
+  bool has_xc = false, has_cp = false;
+  std::vector<std::pair<double, double>> upper_points;
+  for (auto& e : doc.elements) {
+    if (e.name == "text" && e.parent == by_id["x-axis"]) ++x_labels;
+    if (e.name == "text" && e.parent == by_id["y-axis"]) ++y_labels;
+    if (e.name == "text" && e.text == "x/c") has_xc = true;
+    if (e.name == "text" && e.text.find("Cp") != std::string::npos) has_cp = true;
+    if (e.name == "polyline" && e.parent == by_id["upper"]) {
+      ++polylines_upper;
+      std::stringstream ss(e.attributes["points"]);
+      std::string pair;
+      while (ss >> pair) {
+        auto comma = pair.find(',');
+        upper_points.emplace_back(std::stod(pair.substr(0, comma)), std::stod(pair.substr(comma + 1)));
+      }
+    }
+  }
+  EXPECT_EQ(x_labels, 11);  // 0.0 .. 1.0
+  EXPECT_GE(y_labels, 4);
+  EXPECT_TRUE(has_xc);
+  EXPECT_TRUE(has_cp);
+  EXPECT_EQ(polylines_upper, 1);
+  ASSERT_EQ(upper_points.size(), cp.upper.cp.size());
+  // -Cp up: the suction peak (most negative Cp) is the highest point, i.e. the
+  // smallest SVG y; x grows to the right.
+  std::size_t peak = std::min_element(cp.upper.cp.begin(), cp.upper.cp.end()) - cp.upper.cp.begin();
+  for (auto& p : upper_points) EXPECT_GE(p.second, upper_points[peak].second - 1e-9);
+  EXPECT_LT(upper_points.front().first, upper_points.back().first);
+  EXPECT_NE(svg.find("Job &lt;1&gt; &amp; &quot;friends&quot;"), std::string::npos);
+}
+
+TEST(CpOutput, SvgSurvivesEmptyAndNonFiniteInput) {
+  cp_distribution cp;
+  EXPECT_TRUE(testing::parse_xml(cp_svg(cp, "empty", "")).error.empty());
+  cp = sample_cp();
+  cp.upper.cp[3] = std::nan("");
+  cp.lower.cp[5] = INFINITY;
+  auto doc = testing::parse_xml(cp_svg(cp, "gaps", ""));
+  EXPECT_TRUE(doc.error.empty()) << doc.error;
+}
+
+TEST(Logging, EveryLineIsOneJsonObjectWithTheMessageEscaped) {
+  const std::string nasty = "quote \" backslash \\ newline \n tab \t bell \x07 end";
+  auto line = format_log_line("2026-01-01T00:00:00.000Z", "warning", nasty);
+  EXPECT_EQ(line.find('\n'), std::string::npos);
+  auto j = json::parse(line);
+  EXPECT_EQ(j["msg"], nasty);
+  EXPECT_EQ(j["level"], "warning");
+  // Structured fields are spliced in next to the message.
+  auto spliced = format_log_line("t", "info", "\x1ehttp request\x1e{\"status\":404,\"path\":\"/a\\\"b\"}");
+  auto k = json::parse(spliced);
+  EXPECT_EQ(k["msg"], "http request");
+  EXPECT_EQ(k["status"], 404);
+  EXPECT_EQ(k["path"], "/a\"b");
+  // Something that only looks like a field block is escaped, not spliced.
+  auto fake = json::parse(format_log_line("t", "info", "\x1ex\x1enot json"));
+  EXPECT_TRUE(fake["msg"].is_string());
+}
+
+TEST(Metrics, PrometheusTextHasTypesCountersAndCumulativeBuckets) {
+  metrics m;
+  m.observe_http("/v1/jobs", "POST", 202, 0.002);
+  m.observe_http("/v1/jobs", "POST", 202, 0.004);
+  m.observe_http("/v1/jobs/{id}", "GET", 404, 0.0001);
+  m.observe_solve("succeeded", 0.0012);
+  m.observe_solve("failed", 3.0);
+  auto text = m.render({{job_status::queued, 7}, {job_status::succeeded, 3}});
+  EXPECT_NE(text.find("# TYPE shearfoil_http_requests_total counter"), std::string::npos);
+  EXPECT_NE(text.find("shearfoil_http_requests_total{route=\"/v1/jobs\",method=\"POST\",code=\"202\"} 2"),
+            std::string::npos);
+  EXPECT_NE(text.find("shearfoil_jobs{status=\"queued\"} 7"), std::string::npos);
+  EXPECT_NE(text.find("shearfoil_queue_depth 7"), std::string::npos);
+  EXPECT_NE(text.find("shearfoil_solve_seconds_bucket{le=\"0.0025\"} 1"), std::string::npos);
+  EXPECT_NE(text.find("shearfoil_solve_seconds_bucket{le=\"+Inf\"} 2"), std::string::npos);
+  EXPECT_NE(text.find("shearfoil_solve_seconds_count 2"), std::string::npos);
+  // Every non-comment line is "name{labels} value" with a numeric value.
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    auto space = line.rfind(' ');
+    ASSERT_NE(space, std::string::npos) << line;
+    EXPECT_NO_THROW((void)std::stod(line.substr(space + 1))) << line;
+  }
+}
+
+TEST(Cursor, RoundTripsAndRejectsAnythingElse) {
+  for (std::int64_t id : {1LL, 42LL, 99999LL, 9007199254740993LL}) {
+    auto c = encode_cursor(id);
+    EXPECT_EQ(c.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_"),
+              std::string::npos);
+    EXPECT_EQ(decode_cursor(c), id);
+  }
+  for (const std::string& bad : std::vector<std::string>{"", "abc", "!!!!", "42", std::string(100, 'A'), encode_cursor(5) + "=="})
+    EXPECT_FALSE(decode_cursor(bad)) << bad;
+}
+
+TEST(RouteLabel, UsesTemplatesNotRawPaths) {
+  EXPECT_EQ(route_label("/v1/jobs/123"), "/v1/jobs/{id}");
+  EXPECT_EQ(route_label("/v1/jobs/123/cp.svg"), "/v1/jobs/{id}/cp.svg");
+  EXPECT_EQ(route_label("/v1/jobs:batch"), "/v1/jobs:batch");
+  EXPECT_EQ(route_label("/no/such/thing"), "unmatched");
+}
+
+}  // namespace
+}  // namespace shearfoil::server
