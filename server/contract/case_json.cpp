@@ -1024,6 +1024,27 @@ std::optional<solver::paneling> check_panels(const json& document, json& normali
   return p;
 }
 
+// The grid square must hold the airfoil (leading edge at the origin,
+// trailing edge at (1, 0)) with a quarter-chord margin on every side, the
+// same rule as solver::validate.
+bool check_domain(const json& document, const json& normalized, std::vector<diag>& out) {
+  const json& dom = normalized.at("domain");
+  const double size = dom.at("size").get<double>();
+  const solver::vec2 center = to_vec2(dom.at("center"));
+  const double half = 0.5 * size;
+  if (!(center.x - half > -0.25 || center.x + half < 1.25 || std::abs(center.y) > half - 0.25)) return true;
+  const json& given = document.contains("domain") ? document.at("domain") : json::object();
+  tokens where = given.contains("size") ? tokens{"domain", "size"}
+                 : given.contains("center") ? tokens{"domain", "center"}
+                                            : tokens{"domain"};
+  out.push_back({where, "the square must contain the airfoil with a quarter-chord margin (x from -0.25 to 1.25, "
+                        "y from -0.25 to 0.25); size " + number_text(size) + " centred at [" +
+                            number_text(center.x) + ", " + number_text(center.y) + "] spans x from " +
+                            number_text(center.x - half) + " to " + number_text(center.x + half) +
+                            ", y from " + number_text(center.y - half) + " to " + number_text(center.y + half)});
+  return false;
+}
+
 solver::headwind onset_of(const json& o) {
   const std::string type = o.at("type").get<std::string>();
   const double speed = o.at("speed").get<double>();
@@ -1076,6 +1097,7 @@ parsed_case parse_case(const json& document) {
   solver::solve_case c;
   auto shape = check_airfoil(document, normalized, diags);
   auto panels = check_panels(document, normalized, diags);
+  check_domain(document, normalized, diags);
   if (!diags.empty()) {
     result.errors = to_field_errors(diags);
     return result;

@@ -316,6 +316,16 @@ TEST(ParseCaseBadInput, GridTooLarge) {
   expect_one_error(errors_with({{"iteration", {{"tolerance", 0}}}}), "/iteration/tolerance", "> 0 and ≤ 1");
 }
 
+// The grid square must hold the airfoil with a quarter-chord margin (as
+// solver::validate requires).
+TEST(ParseCaseBadInput, DomainMustContainTheAirfoil) {
+  expect_one_error(errors_with({{"domain", {{"size", 2}}}}), "/domain/size", "quarter-chord margin");
+  EXPECT_TRUE(errors_with({{"domain", {{"size", 2}, {"center", {0.5, 0}}}}}).empty());
+  EXPECT_TRUE(errors_with({{"domain", {{"size", 2.5}}}}).empty());
+  expect_one_error(errors_with({{"domain", {{"center", {5, 0}}}}}), "/domain/center", "spans x from 0 to 10");
+  expect_one_error(errors_with({{"domain", {{"center", {0.5, 4.8}}}}}), "/domain/center", "quarter-chord margin");
+}
+
 TEST(ParseCaseBadInput, MissingAirfoilOrOnset) {
   expect_one_error(errors_with({{"airfoil", nullptr}}), "/airfoil", "is required");
   expect_one_error(errors_with({{"onset", nullptr}}), "/onset", "is required");
