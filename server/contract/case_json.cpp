@@ -119,10 +119,13 @@ std::string printable(std::string_view s, std::size_t limit = 60) {
 
 std::string single_quoted(std::string_view s) { return "'" + printable(s) + "'"; }
 
-// Shortest decimal that round-trips, without an exponent: 0.0001, 10000, -0.95.
+// Shortest decimal that round-trips, without an exponent for ordinary
+// magnitudes: 0.0001, 10000, -0.95 (1e-09 and 1e+20 for extreme ones).
 std::string number_text(double v) {
-  char buf[400];
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+  char buf[64];
+  const bool ordinary = v == 0.0 || (std::abs(v) >= 1e-4 && std::abs(v) < 1e15);
+  auto r = ordinary ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                    : std::to_chars(buf, buf + sizeof buf, v);
   if (r.ec != std::errc()) return std::to_string(v);
   return std::string(buf, r.ptr);
 }
@@ -1070,6 +1073,27 @@ solver::draft draft_of(const json& d) {
   return out;
 }
 
+// JSON Schema (draft 6 on) counts 100.0 as an integer; valijson does not. A
+// copy of the document with every integral float (|v| <= 2^53) stored as an
+// integer makes "panels": 100.0 acceptable, as the standard says. Iterative,
+// so a deeply nested document cannot exhaust the stack.
+json integral_floats_as_integers(const json& document) {
+  json copy = document;
+  std::vector<json*> stack{&copy};
+  while (!stack.empty()) {
+    json* v = stack.back();
+    stack.pop_back();
+    if (v->is_number_float()) {
+      const double d = v->get<double>();
+      if (std::isfinite(d) && d == std::floor(d) && std::abs(d) <= 9007199254740992.0)
+        *v = static_cast<std::int64_t>(d);
+    } else if (v->is_structured()) {
+      for (auto& child : *v) stack.push_back(&child);
+    }
+  }
+  return copy;
+}
+
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json numbers(const std::vector<double>& v) {
@@ -1082,9 +1106,10 @@ json numbers(const std::vector<double>& v) {
 
 // ---------------------------------------------------------------- public API
 
-parsed_case parse_case(const json& document) {
+parsed_case parse_case(const json& submitted) {
   parsed_case result;
   const schema_set& s = case_schemas();
+  const json document = integral_floats_as_integers(submitted);
   std::vector<diag> diags = explain_document(s, document);
   if (!diags.empty()) {
     result.errors = to_field_errors(diags);

@@ -25,10 +25,13 @@ struct field_error {
 struct parsed_case {
   std::optional<solver::solve_case> value;  // set when errors is empty
   nlohmann::json normalized;                // the case with every default filled in
+                                            // (null when there are errors)
   std::vector<field_error> errors;
 };
 
-// Validates against the case schema and converts. Never throws for bad input.
+// Validates against the case schema and converts. Never throws for bad input
+// (any JSON value is acceptable input); errors come one per failing field,
+// at most 100. Safe to call from several threads at once.
 parsed_case parse_case(const nlohmann::json& document);
 
 // The result document (schema/result.schema.json); `normalized_case` is echoed

@@ -359,6 +359,8 @@ TEST(ParseCaseBadInput, UnknownProperty) {
 TEST(ParseCaseBadInput, WrongTypes) {
   expect_one_error(errors_with({{"panels", "100"}}), "/panels", "must be an even integer");
   expect_one_error(errors_with({{"panels", 100.5}}), "/panels", "must be an even integer");
+  // JSON Schema counts 100.0 as an integer.
+  EXPECT_TRUE(errors_with({{"panels", 100.0}, {"domain", {{"grid", 21.0}}}}).empty());
   expect_one_error(errors_with({{"alpha_deg", "4"}}), "/alpha_deg", "must be a number between -30 and 30");
   expect_one_error(errors_with({{"alpha_deg", 45}}), "/alpha_deg", "must be between -30 and 30");
   expect_one_error(errors_with({{"output", {{"field", 1}}}}), "/output/field", "must be true or false");
