@@ -1,1 +1,352 @@
-// placeholder: being written
+// Geometry stage: NACA 4-digit sections (eqs. 4.2-4.4), Joukowski sections
+// (JOUKAR), user coordinates splined and re-paneled, panel orientation and
+// control points (PANEL, CNTCORD), and the zero-lift angle (ZLANGL, JOUKAR).
+#include "shearfoil/solver/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace shearfoil::solver {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// Natural cubic spline y(t) through (t_i, y_i), t strictly increasing.
+class cubic_spline {
+ public:
+  cubic_spline() = default;
+  cubic_spline(std::vector<double> t, std::vector<double> y) : t_(std::move(t)), y_(std::move(y)) {
+    const std::size_t n = t_.size();
+    m_.assign(n, 0.0);
+    if (n < 3) return;
+    // Tridiagonal system for the second derivatives (natural end conditions).
+    std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 0.0), r(n, 0.0);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      const double h0 = t_[i] - t_[i - 1], h1 = t_[i + 1] - t_[i];
+      a[i] = h0 / 6.0;
+      b[i] = (h0 + h1) / 3.0;
+      c[i] = h1 / 6.0;
+      r[i] = (y_[i + 1] - y_[i]) / h1 - (y_[i] - y_[i - 1]) / h0;
+    }
+    for (std::size_t i = 1; i < n; ++i) {
+      const double w = a[i] / b[i - 1];
+      b[i] -= w * c[i - 1];
+      r[i] -= w * r[i - 1];
+    }
+    m_[n - 1] = r[n - 1] / b[n - 1];
+    for (std::size_t i = n - 1; i-- > 0;) m_[i] = (r[i] - c[i] * m_[i + 1]) / b[i];
+  }
+  double operator()(double t) const { return eval(t, 0); }
+  double derivative(double t) const { return eval(t, 1); }
+  double front() const { return t_.front(); }
+  double back() const { return t_.back(); }
+
+ private:
+  double eval(double t, int order) const {
+    const std::size_t n = t_.size();
+    std::size_t k = std::upper_bound(t_.begin(), t_.end(), t) - t_.begin();
+    k = std::clamp<std::size_t>(k, 1, n - 1);
+    const double h = t_[k] - t_[k - 1];
+    const double A = (t_[k] - t) / h, B = (t - t_[k - 1]) / h;
+    if (order == 0)
+      return A * y_[k - 1] + B * y_[k] + ((A * A * A - A) * m_[k - 1] + (B * B * B - B) * m_[k]) * h * h / 6.0;
+    return (y_[k] - y_[k - 1]) / h + (-(3 * A * A - 1) * m_[k - 1] + (3 * B * B - 1) * m_[k]) * h / 6.0;
+  }
+  std::vector<double> t_, y_, m_;
+};
+
+// Golden-section minimisation of f on [a, b].
+template <class F>
+double golden_min(F f, double a, double b, int iters = 200) {
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int i = 0; i < iters && std::abs(b - a) > 1e-15; ++i) {
+    if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = f(c); }
+    else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = f(d); }
+  }
+  return 0.5 * (a + b);
+}
+
+// Cosine spacing from 0 to 1 in n steps: s_k = (1 - cos(k pi / n)) / 2.
+double cosine_fraction(int k, int n) { return 0.5 * (1.0 - std::cos(pi * k / n)); }
+
+airfoil_nodes make_naca4(const naca4& n, int lower, int upper) {
+  if (!(n.thickness > 0.0 && n.thickness <= 0.5)) throw std::invalid_argument("airfoil.thickness: must be in (0, 0.5]");
+  if (n.camber < 0.0 || n.camber > 0.2) throw std::invalid_argument("airfoil.camber: must be in [0, 0.2]");
+  if (n.camber > 0.0 && !(n.camber_position > 0.0 && n.camber_position < 1.0))
+    throw std::invalid_argument("airfoil.camber_position: must be in (0, 1) when camber > 0");
+  auto surface_point = [&](double x, bool up) {
+    const double yt = naca4_thickness(n, x), yc = naca4_camber(n, x);
+    const double d = std::atan(naca4_camber_slope(n, x));
+    return up ? vec2{x - yt * std::sin(d), yc + yt * std::cos(d)} : vec2{x + yt * std::sin(d), yc - yt * std::cos(d)};
+  };
+  airfoil_nodes a;
+  a.lower = lower;
+  a.upper = upper;
+  // Lower surface TE -> LE: x = 0.5 (1 + cos theta), theta from 0 to pi (eq. 4.5).
+  for (int k = 0; k <= lower; ++k) {
+    const double x = 1.0 - cosine_fraction(k, lower);
+    a.nodes.push_back(surface_point(x, false));
+  }
+  for (int k = 1; k <= upper; ++k) {
+    const double x = cosine_fraction(k, upper);
+    a.nodes.push_back(surface_point(x, true));
+  }
+  // The seed closes the trailing edge at (1, 0) (SHAPE: XU = XL = 1, YU = YL = 0).
+  a.nodes.front() = {1.0, 0.0};
+  a.nodes.back() = {1.0, 0.0};
+  a.nodes[lower] = {0.0, 0.0};
+  a.zero_lift_angle = naca4_zero_lift_angle(n);
+  return a;
+}
+
+airfoil_nodes make_joukowski(const joukowski& j, int lower, int upper) {
+  const joukowski_map m = make_joukowski_map(j);
+  airfoil_nodes a;
+  a.lower = lower;
+  a.upper = upper;
+  // Circle angles decrease monotonically from theta_te + 2 pi (TE, lower side)
+  // through theta_le to theta_te (TE, upper side), equal steps on each surface
+  // as in JOUKAR; on the circle this is the cosine spacing of eq. 4.5 (and it
+  // gave smaller Cp errors than cosine spacing in x, checked against the exact
+  // solution).
+  const double t_low = m.theta_te + 2.0 * pi;
+  for (int k = 0; k <= lower; ++k) a.nodes.push_back(m.point(t_low + (m.theta_le - t_low) * k / lower));
+  for (int k = 1; k <= upper; ++k) a.nodes.push_back(m.point(m.theta_le + (m.theta_te - m.theta_le) * k / upper));
+  a.nodes.front() = {1.0, 0.0};
+  a.nodes.back() = {1.0, 0.0};
+  a.zero_lift_angle = m.theta_te;  // = -beta
+  return a;
+}
+
+airfoil_nodes make_from_coordinates(const coordinates& c, int lower, int upper) {
+  std::vector<vec2> p;
+  for (const vec2& q : c.points) {
+    if (!std::isfinite(q.x) || !std::isfinite(q.y)) throw std::invalid_argument("airfoil.points: values must be finite");
+    if (!p.empty() && std::hypot(q.x - p.back().x, q.y - p.back().y) < 1e-12) continue;  // drop repeats
+    p.push_back(q);
+  }
+  if (p.size() < 5) throw std::invalid_argument("airfoil.points: need at least 5 distinct points");
+  // Close an open trailing edge at the midpoint of its two end points.
+  const vec2 te{0.5 * (p.front().x + p.back().x), 0.5 * (p.front().y + p.back().y)};
+  p.front() = te;
+  p.back() = te;
+  // Parametric spline by cumulative chord length.
+  std::vector<double> s(p.size(), 0.0), xs(p.size()), ys(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    xs[i] = p[i].x;
+    ys[i] = p[i].y;
+    if (i) s[i] = s[i - 1] + std::hypot(p[i].x - p[i - 1].x, p[i].y - p[i - 1].y);
+  }
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (!(s[i] > s[i - 1])) throw std::invalid_argument("airfoil.points: repeated points");
+  cubic_spline sx(s, xs), sy(s, ys);
+  // Leading edge: the spline point farthest from the trailing edge.
+  auto neg_dist = [&](double t) { return -std::hypot(sx(t) - te.x, sy(t) - te.y); };
+  std::size_t far = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (neg_dist(s[i]) < neg_dist(s[far])) far = i;
+  const double lo = s[far > 0 ? far - 1 : 0], hi = s[std::min(far + 1, s.size() - 1)];
+  const double s_le = golden_min(neg_dist, lo, hi);
+  const vec2 le{sx(s_le), sy(s_le)};
+  const double chord = std::hypot(te.x - le.x, te.y - le.y);
+  if (!(chord > 1e-9)) throw std::invalid_argument("airfoil.points: degenerate (zero chord)");
+  // Normalise: translate LE to origin, rotate TE onto +x, scale chord to 1.
+  const double ang = std::atan2(te.y - le.y, te.x - le.x), ca = std::cos(ang), sa = std::sin(ang);
+  auto norm = [&](double t) {
+    const double dx = sx(t) - le.x, dy = sy(t) - le.y;
+    return vec2{(ca * dx + sa * dy) / chord, (-sa * dx + ca * dy) / chord};
+  };
+  // Selig order runs TE -> upper -> LE -> lower -> TE; the solver wants the
+  // reverse (TE -> lower -> LE -> upper -> TE). Arc length from the end.
+  const double s_end = s.back();
+  airfoil_nodes a;
+  a.lower = lower;
+  a.upper = upper;
+  for (int k = 0; k <= lower; ++k) a.nodes.push_back(norm(s_end - (s_end - s_le) * cosine_fraction(k, lower)));
+  for (int k = 1; k <= upper; ++k) a.nodes.push_back(norm(s_le - s_le * cosine_fraction(k, upper)));
+  a.nodes.front() = {1.0, 0.0};
+  a.nodes.back() = {1.0, 0.0};
+  a.nodes[lower] = {0.0, 0.0};
+  // Orientation check: the upper surface (Selig's first half) must lie above.
+  double area2 = 0.0;
+  for (std::size_t i = 0; i + 1 < a.nodes.size(); ++i)
+    area2 += a.nodes[i].x * a.nodes[i + 1].y - a.nodes[i + 1].x * a.nodes[i].y;
+  if (area2 > 0.0)
+    throw std::invalid_argument("airfoil.points: must be in Selig order (trailing edge, upper surface, leading edge, lower surface)");
+  // Mean line: sample both surfaces at cosine-spaced x and average.
+  const int m = 400;
+  std::vector<vec2> up, lowp;
+  for (int k = 0; k <= 4 * m; ++k) {
+    up.push_back(norm(s_le * cosine_fraction(k, 4 * m)));
+    lowp.push_back(norm(s_le + (s_end - s_le) * cosine_fraction(k, 4 * m)));
+  }
+  auto y_at = [](const std::vector<vec2>& pts, double x) {
+    // pts run from one end to the other; find the segment containing x nearest the LE side.
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      const double x0 = pts[i].x, x1 = pts[i + 1].x;
+      if ((x - x0) * (x - x1) <= 0.0 && x0 != x1) return pts[i].y + (pts[i + 1].y - pts[i].y) * (x - x0) / (x1 - x0);
+    }
+    return 0.0;
+  };
+  std::vector<double> xm, ym;
+  for (int k = 0; k <= m; ++k) {
+    const double x = cosine_fraction(k, m);
+    xm.push_back(x);
+    ym.push_back(k == 0 || k == m ? 0.0 : 0.5 * (y_at(up, x) + y_at(lowp, x)));
+  }
+  a.zero_lift_angle = thin_airfoil_zero_lift_angle(xm, ym);
+  return a;
+}
+
+}  // namespace
+
+double naca4_thickness(const naca4& n, double x) {
+  const double c5 = n.trailing_edge == naca_trailing_edge::closed_form ? -0.1036 : -0.1015;
+  x = std::clamp(x, 0.0, 1.0);
+  return n.thickness / 0.2 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x + c5 * x * x * x * x);
+}
+
+double naca4_camber(const naca4& n, double x) {
+  const double m = n.camber, p = n.camber_position;
+  if (m == 0.0) return 0.0;
+  if (x <= p) return m / (p * p) * (2.0 * p * x - x * x);
+  return m / ((1.0 - p) * (1.0 - p)) * (1.0 - 2.0 * p + 2.0 * p * x - x * x);
+}
+
+double naca4_camber_slope(const naca4& n, double x) {
+  const double m = n.camber, p = n.camber_position;
+  if (m == 0.0) return 0.0;
+  if (x <= p) return 2.0 * m / (p * p) * (p - x);
+  return 2.0 * m / ((1.0 - p) * (1.0 - p)) * (p - x);
+}
+
+double naca4_zero_lift_angle(const naca4& n) {
+  // alpha_L0 = -(1/pi) int_0^pi y_c'(x(t)) (cos t - 1) dt with x = (1 - cos t)/2.
+  // On each piece y_c' = K (p - x) = K (p - 1/2 + cos t / 2), whose product with
+  // (cos t - 1) integrates to F(t) = (p - 1) sin t - (p - 3/4) t + sin(2t)/8.
+  const double m = n.camber, p = n.camber_position;
+  if (m == 0.0) return 0.0;
+  auto F = [p](double t) { return (p - 1.0) * std::sin(t) - (p - 0.75) * t + std::sin(2.0 * t) / 8.0; };
+  const double tp = std::acos(1.0 - 2.0 * p);
+  const double k1 = 2.0 * m / (p * p), k2 = 2.0 * m / ((1.0 - p) * (1.0 - p));
+  return -(k1 * (F(tp) - F(0.0)) + k2 * (F(pi) - F(tp))) / pi;
+}
+
+double thin_airfoil_zero_lift_angle(const std::vector<double>& x, const std::vector<double>& yc) {
+  // The mean line is taken piecewise linear between the samples, so its slope
+  // is constant on each interval and (cos t - 1) integrates exactly there.
+  double sum = 0.0;
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double dx = x[i + 1] - x[i];
+    if (dx <= 0.0) continue;
+    const double slope = (yc[i + 1] - yc[i]) / dx;
+    const double t0 = std::acos(std::clamp(1.0 - 2.0 * x[i], -1.0, 1.0));
+    const double t1 = std::acos(std::clamp(1.0 - 2.0 * x[i + 1], -1.0, 1.0));
+    // exact integral of (cos t - 1) over [t0, t1] times the constant slope
+    sum += slope * ((std::sin(t1) - std::sin(t0)) - (t1 - t0));
+  }
+  return -sum / pi;
+}
+
+vec2 joukowski_map::point(double theta) const {
+  const double zx = xz + a * std::cos(theta), zy = yz + a * std::sin(theta);
+  const double r2 = zx * zx + zy * zy;
+  const double X = zx + c * c * zx / r2, Y = zy - c * c * zy / r2;
+  return {(X - x_min) / chord, Y / chord};
+}
+
+joukowski_map make_joukowski_map(const joukowski& j) {
+  joukowski_map m{};
+  m.xz = j.center.x;
+  m.yz = j.center.y;
+  m.a = j.radius;
+  if (!(m.a > 0.0) || !(m.a > std::abs(m.yz)))
+    throw std::invalid_argument("airfoil.radius: must exceed |center y|");
+  m.c = m.xz + std::sqrt(m.a * m.a - m.yz * m.yz);
+  if (!(m.c > 1e-9)) throw std::invalid_argument("airfoil.center: the circle must enclose the origin with zeta = c > 0 on it");
+  if (std::hypot(m.xz, m.yz) >= m.a) throw std::invalid_argument("airfoil.center: must lie inside the circle (|center| < radius)");
+  m.theta_te = std::atan2(-m.yz, m.c - m.xz);  // = -beta
+  m.x_min = 0.0;
+  m.chord = 1.0;
+  // z-plane x at circle angle t (before normalisation).
+  auto zx_of = [&](double t) {
+    const double zx = m.xz + m.a * std::cos(t), zy = m.yz + m.a * std::sin(t);
+    return zx + m.c * m.c * zx / (zx * zx + zy * zy);
+  };
+  m.theta_le = golden_min(zx_of, m.theta_te + 0.5 * pi, m.theta_te + 1.5 * pi);
+  m.x_min = zx_of(m.theta_le);
+  m.chord = 2.0 * m.c - m.x_min;
+  return m;
+}
+
+airfoil_nodes make_airfoil(const airfoil& shape, int lower, int upper) {
+  if (lower < 2 || upper < 2) throw std::invalid_argument("panels: need at least 2 panels on each surface");
+  if (const auto* n = std::get_if<naca4>(&shape)) return make_naca4(*n, lower, upper);
+  if (const auto* j = std::get_if<joukowski>(&shape)) return make_joukowski(*j, lower, upper);
+  return make_from_coordinates(std::get<coordinates>(shape), lower, upper);
+}
+
+namespace {
+bool segments_cross(vec2 a, vec2 b, vec2 c, vec2 d) {
+  auto orient = [](vec2 p, vec2 q, vec2 r) { return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x); };
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0)) && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0;
+}
+}  // namespace
+
+panel_geometry make_panels(const airfoil_nodes& a, double control_point) {
+  panel_geometry g;
+  g.nodes = a.nodes;
+  g.lower = a.lower;
+  g.upper = a.upper;
+  g.control_point = control_point;
+  const int n = a.lower + a.upper;
+  if (static_cast<int>(a.nodes.size()) != n + 1) throw std::invalid_argument("panels: node count mismatch");
+  for (int j = 0; j < n; ++j) {
+    const vec2 p = a.nodes[j], q = a.nodes[j + 1];
+    const double dx = q.x - p.x, dy = q.y - p.y, l = std::hypot(dx, dy);
+    if (!(l > 1e-12)) throw std::invalid_argument("panels: zero-length panel (too many panels for this shape)");
+    g.theta.push_back(std::atan2(dy, dx));
+    g.length.push_back(l);
+    g.cos_t.push_back(dx / l);
+    g.sin_t.push_back(dy / l);
+    const double off = (j >= a.lower ? control_point : 1.0 - control_point) * l;
+    g.cp_offset.push_back(off);
+    g.control.push_back({p.x + off * dx / l, p.y + off * dy / l});
+  }
+  // A self-crossing contour (e.g. a trailing-edge crossing) is bad geometry.
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      if (segments_cross(g.nodes[i], g.nodes[i + 1], g.nodes[j], g.nodes[j + 1]))
+        throw std::invalid_argument("airfoil: the paneled contour crosses itself");
+    }
+  return g;
+}
+
+bool inside_contour(const std::vector<vec2>& nodes, vec2 p) {
+  bool in = false;
+  for (std::size_t i = 0, j = nodes.size() - 1; i < nodes.size(); j = i++) {
+    const vec2 a = nodes[i], b = nodes[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+  }
+  return in;
+}
+
+double distance_to_contour(const std::vector<vec2>& nodes, vec2 p) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+    const vec2 a = nodes[i], b = nodes[i + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+    double t = l2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / l2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    best = std::min(best, std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy));
+  }
+  return best;
+}
+
+}  // namespace shearfoil::solver

@@ -1,1 +1,244 @@
-// placeholder: being written
+// Rotational-iteration stage: grid, onset vorticity (eq. 4.10), area integral
+// of the perturbation vorticity (eq. 3.44), stream function (eq. 4.1) and
+// vorticity transport along streamlines (VORFLD, STFNI).
+#include "shearfoil/solver/rotational.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace shearfoil::solver {
+namespace {
+
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+// Antiderivatives whose mixed second derivatives d2/dXdY are Y/(X^2+Y^2)
+// (Fu), X/(X^2+Y^2) (Fv) and ln sqrt(X^2+Y^2) (Fp); all vanish at the origin.
+double Fu(double X, double Y) {
+  const double r2 = X * X + Y * Y;
+  if (r2 == 0.0) return 0.0;
+  return 0.5 * X * std::log(r2) + (Y == 0.0 ? 0.0 : Y * std::atan(X / Y));
+}
+double Fv(double X, double Y) { return Fu(Y, X); }
+double Fp(double X, double Y) {
+  const double r2 = X * X + Y * Y;
+  if (r2 == 0.0) return 0.0;
+  double h = X * Y * (std::log(r2) - 3.0);
+  if (X != 0.0) h += X * X * std::atan(Y / X);
+  if (Y != 0.0) h += Y * Y * std::atan(X / Y);
+  return 0.5 * h;
+}
+
+// Cubic Lagrange interpolation through f[k-1..k+2] at fraction t of [k, k+1],
+// falling back to fewer points at the ends.
+double cubic_at(const std::vector<double>& f, std::size_t k, double t) {
+  const std::size_t n = f.size();
+  if (n < 4 || k == 0 || k + 2 >= n) return f[k] + t * (f[std::min(k + 1, n - 1)] - f[k]);
+  const double a = f[k - 1], b = f[k], c = f[k + 1], d = f[k + 2];
+  return b + 0.5 * t * (c - a + t * (2.0 * a - 5.0 * b + 4.0 * c - d + t * (3.0 * (b - c) + d - a)));
+}
+
+}  // namespace
+
+vec2 cell_velocity_exact(vec2 p, vec2 c, double h) {
+  // u = -(1/2pi) int int (y - y')/r^2, v = (1/2pi) int int (x - x')/r^2 over the cell.
+  const double xa = p.x - (c.x + 0.5 * h), xb = p.x - (c.x - 0.5 * h);
+  const double ya = p.y - (c.y + 0.5 * h), yb = p.y - (c.y - 0.5 * h);
+  const double iu = Fu(xb, yb) - Fu(xa, yb) - Fu(xb, ya) + Fu(xa, ya);
+  const double iv = Fv(xb, yb) - Fv(xa, yb) - Fv(xb, ya) + Fv(xa, ya);
+  return {-iu / two_pi, iv / two_pi};
+}
+
+double cell_stream_exact(vec2 p, vec2 c, double h) {
+  // psi = -(1/2pi) int int ln r over the cell.
+  const double xa = p.x - (c.x + 0.5 * h), xb = p.x - (c.x - 0.5 * h);
+  const double ya = p.y - (c.y + 0.5 * h), yb = p.y - (c.y - 0.5 * h);
+  return -(Fp(xb, yb) - Fp(xa, yb) - Fp(xb, ya) + Fp(xa, ya)) / two_pi;
+}
+
+double fourth_order_derivative(const double* f, int stride, int count, int i, double h) {
+  auto at = [&](int k) { return f[static_cast<std::ptrdiff_t>(k) * stride]; };
+  if (i >= 2 && i + 2 < count) return (at(i - 2) - 8.0 * at(i - 1) + 8.0 * at(i + 1) - at(i + 2)) / (12.0 * h);
+  if (i < 2)
+    return (-25.0 * at(i) + 48.0 * at(i + 1) - 36.0 * at(i + 2) + 16.0 * at(i + 3) - 3.0 * at(i + 4)) / (12.0 * h);
+  return (25.0 * at(i) - 48.0 * at(i - 1) + 36.0 * at(i - 2) - 16.0 * at(i - 3) + 3.0 * at(i - 4)) / (12.0 * h);
+}
+
+vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const onset_field& onset)
+    : n_(d.grid), h_(d.size / (d.grid - 1)), x0_(d.center.x - 0.5 * d.size), y0_(d.center.y - 0.5 * d.size),
+      draft_down_(onset.has_draft() && onset.draft_down()), draft_up_(onset.has_draft() && !onset.draft_down()),
+      onset_(onset) {
+  const int n = n_;
+  nodes_.resize(static_cast<std::size_t>(n) * n);
+  blocked_.assign(nodes_.size(), 0);
+  u0_.resize(nodes_.size());
+  v0_.resize(nodes_.size());
+  zeta0_.resize(nodes_.size());
+  psi0_.resize(nodes_.size());
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int k = index(i, j);
+      nodes_[k] = node(i, j);
+      const vec2 v = onset.velocity(nodes_[k]);
+      u0_[k] = v.x;
+      v0_[k] = v.y;
+      psi0_[k] = onset.stream_function(nodes_[k]);
+      blocked_[k] = inside_contour(g.nodes, nodes_[k]) || distance_to_contour(g.nodes, nodes_[k]) < 1e-6;
+    }
+  // Onset vorticity zeta0 = dv/dx - du/dy by fourth-order differences.
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double dvdx = fourth_order_derivative(&v0_[index(0, j)], 1, n, i, h_);
+      const double dudy = fourth_order_derivative(&u0_[index(i, 0)], n, n, j, h_);
+      zeta0_[index(i, j)] = dvdx - dudy;
+    }
+  // Kernel tables for node-to-node offsets (di, dj) in [-(n-1), n-1].
+  const int m = 2 * n - 1;
+  ku_.resize(static_cast<std::size_t>(m) * m);
+  kv_.resize(ku_.size());
+  kp_.resize(ku_.size());
+  for (int dj = -(n - 1); dj <= n - 1; ++dj)
+    for (int di = -(n - 1); di <= n - 1; ++di) {
+      const vec2 v = cell_velocity_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
+      const int k = (dj + n - 1) * m + (di + n - 1);
+      ku_[k] = v.x;
+      kv_[k] = v.y;
+      kp_[k] = cell_stream_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
+    }
+}
+
+vec2 vorticity_grid::vorticity_velocity(const std::vector<double>& zp, vec2 p) const {
+  double u = 0.0, v = 0.0;
+  const double near2 = 9.0 * h_ * h_, h2 = h_ * h_;
+  for (std::size_t k = 0; k < zp.size(); ++k) {
+    const double z = zp[k];
+    if (z == 0.0) continue;
+    const vec2 c = nodes_[k];
+    const double dx = p.x - c.x, dy = p.y - c.y, r2 = dx * dx + dy * dy;
+    if (r2 > near2) {
+      const double s = z * h2 / (two_pi * r2);
+      u -= s * dy;
+      v += s * dx;
+    } else {
+      const vec2 w = cell_velocity_exact(p, c, h_);
+      u += z * w.x;
+      v += z * w.y;
+    }
+  }
+  return {u, v};
+}
+
+void vorticity_grid::vorticity_velocity_at_nodes(const std::vector<double>& zp, std::vector<double>& u,
+                                                 std::vector<double>& v) const {
+  const int n = n_, m = 2 * n - 1;
+  u.assign(zp.size(), 0.0);
+  v.assign(zp.size(), 0.0);
+  for (int sj = 0; sj < n; ++sj)
+    for (int si = 0; si < n; ++si) {
+      const double z = zp[index(si, sj)];
+      if (z == 0.0) continue;
+      for (int tj = 0; tj < n; ++tj) {
+        const double* ku = &ku_[(tj - sj + n - 1) * m + (n - 1 - si)];
+        const double* kv = &kv_[(tj - sj + n - 1) * m + (n - 1 - si)];
+        double* ur = &u[index(0, tj)];
+        double* vr = &v[index(0, tj)];
+        for (int ti = 0; ti < n; ++ti) {
+          ur[ti] += z * ku[ti];
+          vr[ti] += z * kv[ti];
+        }
+      }
+    }
+}
+
+double vorticity_grid::vorticity_stream(const std::vector<double>& zp, vec2 p) const {
+  double psi = 0.0;
+  const double near2 = 9.0 * h_ * h_, h2 = h_ * h_;
+  for (std::size_t k = 0; k < zp.size(); ++k) {
+    const double z = zp[k];
+    if (z == 0.0) continue;
+    const vec2 c = nodes_[k];
+    const double dx = p.x - c.x, dy = p.y - c.y, r2 = dx * dx + dy * dy;
+    psi += z * (r2 > near2 ? -h2 * 0.5 * std::log(r2) / two_pi : cell_stream_exact(p, c, h_));
+  }
+  return psi;
+}
+
+void vorticity_grid::vorticity_stream_at_nodes(const std::vector<double>& zp, std::vector<double>& psi) const {
+  const int n = n_, m = 2 * n - 1;
+  psi.assign(zp.size(), 0.0);
+  for (int sj = 0; sj < n; ++sj)
+    for (int si = 0; si < n; ++si) {
+      const double z = zp[index(si, sj)];
+      if (z == 0.0) continue;
+      for (int tj = 0; tj < n; ++tj) {
+        const double* kp = &kp_[(tj - sj + n - 1) * m + (n - 1 - si)];
+        double* pr = &psi[index(0, tj)];
+        for (int ti = 0; ti < n; ++ti) pr[ti] += z * kp[ti];
+      }
+    }
+}
+
+std::vector<double> vorticity_grid::transport(const std::vector<double>& psi) const {
+  const int n = n_;
+  // The inflow path, ordered so that psi increases along it: the left edge,
+  // preceded by the bottom edge (run right to left) for an updraft and
+  // followed by the top edge for a downdraft.
+  std::vector<int> path;
+  if (draft_up_)
+    for (int i = n - 1; i >= 1; --i) path.push_back(index(i, 0));
+  for (int j = 0; j < n; ++j) path.push_back(index(0, j));
+  if (draft_down_)
+    for (int i = 1; i < n; ++i) path.push_back(index(i, n - 1));
+  // Node values along the path, then a table refined 4x by cubic
+  // interpolation of the perturbation psi - psi0 and of zeta0 (psi0 exact).
+  std::vector<double> pn, dn, zn;
+  std::vector<vec2> xn;
+  for (int k : path) {
+    if (blocked_[k]) break;
+    pn.push_back(psi[k]);
+    dn.push_back(psi[k] - psi0_[k]);
+    zn.push_back(zeta0_[k]);
+    xn.push_back(nodes_[k]);
+  }
+  constexpr int refine = 4;
+  std::vector<double> ps, zs;
+  bool stop = false;
+  for (std::size_t k = 0; !stop && k < pn.size(); ++k) {
+    const int steps = (k + 1 == pn.size()) ? 1 : refine;
+    for (int q = 0; q < steps; ++q) {
+      double p, z;
+      if (k + 1 == pn.size()) {
+        p = pn[k];
+        z = zn[k];
+      } else {
+        const double t = double(q) / refine;
+        const vec2 x{xn[k].x + t * (xn[k + 1].x - xn[k].x), xn[k].y + t * (xn[k + 1].y - xn[k].y)};
+        p = onset_.stream_function(x) + cubic_at(dn, k, t);
+        z = cubic_at(zn, k, t);
+      }
+      if (!ps.empty() && !(p > ps.back())) {
+        // psi stopped increasing: the rest of the path is not inflow.
+        if (ps.size() > 1) { stop = true; break; }
+        ps.clear();
+        zs.clear();
+      }
+      ps.push_back(p);
+      zs.push_back(z);
+    }
+  }
+  std::vector<double> zp(psi.size(), 0.0);
+  if (ps.size() < 2) return zp;
+  for (std::size_t k = 0; k < psi.size(); ++k) {
+    if (blocked_[k]) continue;
+    const double p = psi[k];
+    if (p < ps.front() || p > ps.back()) continue;
+    std::size_t a = std::upper_bound(ps.begin(), ps.end(), p) - ps.begin();
+    a = std::clamp<std::size_t>(a, 1, ps.size() - 1);
+    const double t = (p - ps[a - 1]) / (ps[a] - ps[a - 1]);
+    const double zeta = zs[a - 1] + t * (zs[a] - zs[a - 1]);
+    zp[k] = zeta - zeta0_[k];
+  }
+  return zp;
+}
+
+}  // namespace shearfoil::solver

@@ -1,6 +1,26 @@
-// TEMPORARY scaffold while the solver is written (replaced in the next commits).
+// solve(): composes the stages for one case (program AIRFOIL's MAIN loop).
+//
+//   geometry -> onset -> influence + panel system (factorised once) -> sources
+//   -> [vortices -> grid velocities -> stream function -> vorticity transport]*
+//   -> surface speed -> U(y_inf) on the stagnation streamline -> Cp -> forces.
 #include "shearfoil/solver/solve.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "shearfoil/solver/forces.hpp"
+#include "shearfoil/solver/geometry.hpp"
+#include "shearfoil/solver/influence.hpp"
+#include "shearfoil/solver/onset.hpp"
+#include "shearfoil/solver/panel_system.hpp"
+#include "shearfoil/solver/rotational.hpp"
+
 namespace shearfoil::solver {
+
 const char* to_string(solve_status s) {
   switch (s) {
     case solve_status::ok: return "ok";
@@ -12,8 +32,370 @@ const char* to_string(solve_status s) {
   }
   return "unknown";
 }
-std::string validate(const solve_case&) { return {}; }
-solve_result solve(const solve_case&, const solve_control&) {
-  solve_result r; r.status = solve_status::bad_input; r.message = "solver not yet implemented"; return r;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+bool finite_all(std::initializer_list<double> xs) {
+  return std::all_of(xs.begin(), xs.end(), [](double x) { return std::isfinite(x); });
 }
+
+template <class... T>
+std::string cat(const T&... parts) {
+  std::ostringstream os;
+  (os << ... << parts);
+  return os.str();
 }
+
+struct upstream_point {
+  double x = 0, y = 0, speed = 0;
+};
+
+// The seed's U(y_inf) (STREAM, INTY, PRESUR): the onset speed where the
+// stagnation streamline enters the square, the streamline being traced back
+// from the stagnation point through the onset flow (its stream function psi0)
+// to the inflow boundary: the left edge, and the top (downdraft) or bottom
+// (updraft) edge. For a headwind that depends on height only this is the onset
+// speed at the stagnation point's height; for drafts it is evaluated at the
+// inflow boundary, as the dissertation states (U(y_inf) = |V0(-5, y)|).
+//
+// Why not the exact streamline of the perturbed flow: with circulation the
+// dividing streamline drifts logarithmically upstream (its height at the inflow
+// boundary depends on the domain size), so it defines no far-upstream speed;
+// the seed's linear-shear value U(y_inf) = U0 = 5.26 shows it did not use it.
+template <class Psi>
+upstream_point find_upstream(const panel_geometry& g, const Eigen::VectorXd& vs, const onset_field& onset,
+                             const domain& d, Psi psi) {
+  const int n = g.size();
+  // Stagnation point: V_s changes sign from negative (lower surface, flow
+  // toward the TE is along -t) to positive; take the crossing nearest the LE.
+  int best = -1;
+  for (int i = 0; i + 1 < n; ++i)
+    if (vs[i] < 0.0 && vs[i + 1] >= 0.0 && (best < 0 || g.control[i].x < g.control[best].x)) best = i;
+  vec2 s = g.nodes[g.lower];
+  vec2 nrm{-1.0, 0.0};
+  if (best >= 0) {
+    // Linear in arc length along control i -> node i+1 -> control i+1.
+    const double d0 = g.length[best] - g.cp_offset[best], d1 = g.cp_offset[best + 1];
+    const double at = vs[best] / (vs[best] - vs[best + 1]) * (d0 + d1);
+    const vec2 nd = g.nodes[best + 1];
+    const int pj = at <= d0 ? best : best + 1;
+    const vec2 c = g.control[pj];
+    const double u = at <= d0 ? at / d0 : (at - d0) / d1;
+    s = at <= d0 ? vec2{c.x + (nd.x - c.x) * u, c.y + (nd.y - c.y) * u}
+                 : vec2{nd.x + (c.x - nd.x) * u, nd.y + (c.y - nd.y) * u};
+    nrm = g.normal(pj);
+  }
+  const vec2 probe{s.x + 1e-7 * nrm.x, s.y + 1e-7 * nrm.y};
+  const double target = psi(probe);
+  const double xl = d.center.x - 0.5 * d.size, xr = d.center.x + 0.5 * d.size;
+  const double yb = d.center.y - 0.5 * d.size, yt = d.center.y + 0.5 * d.size;
+  // Inflow path: [bottom edge right -> left for updrafts] + left edge bottom ->
+  // top + [top edge left -> right for downdrafts], as a function of arc length.
+  struct leg { vec2 a, b; };
+  std::vector<leg> legs;
+  if (onset.has_draft() && !onset.draft_down()) legs.push_back({{xr, yb}, {xl, yb}});
+  legs.push_back({{xl, yb}, {xl, yt}});
+  if (onset.has_draft() && onset.draft_down()) legs.push_back({{xl, yt}, {xr, yt}});
+  upstream_point up;
+  up.x = xl;
+  up.y = std::clamp(s.y, yb, yt);
+  {
+    const vec2 v = onset.velocity({xl, up.y});
+    up.speed = std::hypot(v.x, v.y);
+  }
+  if (!std::isfinite(target)) return up;
+  for (const leg& L : legs) {
+    auto at = [&](double t) { return vec2{L.a.x + t * (L.b.x - L.a.x), L.a.y + t * (L.b.y - L.a.y)}; };
+    // Bracket on a coarse table, then bisect (psi increases along the path
+    // where the flow enters the square).
+    constexpr int m = 64;
+    double t0 = 0.0, f0 = psi(at(0.0)) - target;
+    for (int k = 1; k <= m; ++k) {
+      const double t1 = double(k) / m, f1 = psi(at(t1)) - target;
+      if ((f0 <= 0.0 && f1 >= 0.0) || (f0 >= 0.0 && f1 <= 0.0)) {
+        double lo = t0, hi = t1, flo = f0;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi), fm = psi(at(mid)) - target;
+          if ((fm <= 0.0) == (flo <= 0.0)) { lo = mid; flo = fm; } else hi = mid;
+        }
+        const vec2 p = at(0.5 * (lo + hi));
+        const vec2 v = onset.velocity(p);
+        up.x = p.x;
+        up.y = p.y;
+        up.speed = std::hypot(v.x, v.y);
+        return up;
+      }
+      t0 = t1;
+      f0 = f1;
+    }
+  }
+  return up;
+}
+
+}  // namespace
+
+std::string validate(const solve_case& c) {
+  const auto& p = c.panels;
+  if (p.lower < 2 || p.upper < 2) return "panels: need at least 2 panels on each surface";
+  if (p.lower + p.upper > 2000) return "panels: at most 2000 panels";
+  if (!(p.control_point > 0.5 && p.control_point <= 1.0)) return "control_point: must satisfy 0.5 < RCP <= 1";
+  if (!std::isfinite(c.alpha_deg) || std::abs(c.alpha_deg) > 90.0) return "alpha_deg: must be finite, |alpha| <= 90";
+  std::string e = std::visit(
+      [](const auto& h) -> std::string {
+        using T = std::decay_t<decltype(h)>;
+        if (!(std::isfinite(h.speed) && h.speed > 0.0)) return "onset.speed: must be > 0";
+        if constexpr (std::is_same_v<T, linear_shear>) {
+          if (!std::isfinite(h.shear)) return "onset.shear: must be finite";
+        } else if constexpr (std::is_same_v<T, gaussian_jet>) {
+          if (!(std::isfinite(h.amplitude) && h.amplitude > -1.0)) return "onset.amplitude: must be > -1";
+          if (!(std::isfinite(h.width) && h.width > 0.0)) return "onset.width: must be > 0";
+        }
+        return {};
+      },
+      c.onset);
+  if (!e.empty()) return e;
+  if (c.vertical_draft) {
+    const draft& d = *c.vertical_draft;
+    if (!(std::isfinite(d.speed) && d.speed >= 0.0)) return "draft.speed: must be >= 0";
+    if (!finite_all({d.shear, d.amplitude, d.width})) return "draft: values must be finite";
+    if (d.shape == draft_shape::gaussian && !(d.width > 0.0)) return "draft.width: must be > 0";
+  }
+  const domain& d = c.grid_domain;
+  if (!(std::isfinite(d.size) && d.size > 0.0)) return "domain.size: must be > 0";
+  if (d.grid < 5 || d.grid > 321) return "domain.grid: must be between 5 and 321";
+  if (!finite_all({d.center.x, d.center.y})) return "domain.center: must be finite";
+  const double half = 0.5 * d.size;
+  if (d.center.x - half > -0.25 || d.center.x + half < 1.25 || std::abs(d.center.y) > half - 0.25)
+    return "domain: the square must contain the airfoil with a quarter-chord margin";
+  if (c.iterate.max < 1 || c.iterate.max > 10000) return "iteration.max: must be between 1 and 10000";
+  if (!(std::isfinite(c.iterate.tolerance) && c.iterate.tolerance > 0.0)) return "iteration.tolerance: must be > 0";
+  if (!(c.iterate.relaxation > 0.0 && c.iterate.relaxation <= 1.0)) return "iteration.relaxation: must satisfy 0 < w <= 1";
+  if (!c.cp_reference.stagnation_streamline && !(std::isfinite(c.cp_reference.speed) && c.cp_reference.speed > 0.0))
+    return "reference.speed: must be > 0";
+  return {};
+}
+
+solve_result solve(const solve_case& c, const solve_control& control) {
+  solve_result r;
+  if (std::string e = validate(c); !e.empty()) {
+    r.status = solve_status::bad_input;
+    r.message = e;
+    r.converged = false;
+    return r;
+  }
+  airfoil_nodes shape;
+  panel_geometry g;
+  try {
+    shape = make_airfoil(c.shape, c.panels.lower, c.panels.upper);
+    g = make_panels(shape, c.panels.control_point);
+  } catch (const std::invalid_argument& ex) {
+    r.status = solve_status::bad_geometry;
+    r.message = ex.what();
+    r.converged = false;
+    return r;
+  }
+  const int n = g.size();
+  const double alpha = c.alpha_deg * pi / 180.0;
+  const onset_field onset(c.onset, c.vertical_draft, alpha, c.grid_domain.size);
+
+  std::optional<panel_system> sys;
+  try {
+    sys.emplace(g, shape.zero_lift_angle);
+  } catch (const std::runtime_error& ex) {
+    r.status = solve_status::singular;
+    r.message = ex.what();
+    r.converged = false;
+    return r;
+  }
+
+  std::vector<vec2> v0(n);
+  for (int i = 0; i < n; ++i) v0[i] = onset.velocity(g.control[i]);
+  const Eigen::VectorXd sigma = sys->solve_sources(v0);
+
+  const bool rotational = !onset.constant_vorticity();
+  std::optional<vorticity_grid> grid;
+  if (rotational || c.want_field) grid.emplace(c.grid_domain, g, onset);
+
+  // Panel influence at the grid nodes: precomputed when it fits in ~64 MB.
+  const std::size_t g2 = grid ? grid->nodes().size() : 0;
+  const bool precompute = grid && g2 * n <= 2'000'000;
+  std::optional<field_influence> gi;
+  std::optional<stream_influence> si;
+  const vec2 interior = interior_point(g);
+  std::vector<double> psi_fixed(g2, 0.0);  // onset + sources: the same every iteration
+  if (grid) {
+    if (precompute) {
+      gi = point_influence(g, grid->nodes());
+      si = point_stream_influence(g, grid->nodes());
+    }
+    for (std::size_t k = 0; k < g2; ++k) {
+      const vec2 p = grid->nodes()[k];
+      double ps = net_source_stream(g, sigma, p, interior);
+      if (si) {
+        ps += si->Ps.row(k).dot(sigma);
+      } else {
+        for (int j = 0; j < n; ++j) ps += sigma[j] * unit_stream(g, j, p, interior).source;
+      }
+      psi_fixed[k] = grid->onset_psi()[k] + ps;
+    }
+  }
+  auto grid_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, std::vector<double>& out) {
+    grid->vorticity_stream_at_nodes(zp, out);
+    for (std::size_t k = 0; k < g2; ++k) {
+      double pv = 0.0;
+      if (si) {
+        pv = si->Pv.row(k).dot(gamma);
+      } else {
+        for (int j = 0; j < n; ++j) pv += gamma[j] * unit_stream(g, j, grid->nodes()[k], interior).vortex;
+      }
+      out[k] += psi_fixed[k] + pv;
+    }
+  };
+
+  std::vector<double> u, v, psi, zeta_prime(g2, 0.0), zeta_used(g2, 0.0), zeta_next(g2, 0.0);
+  auto grid_velocity = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp) {
+    grid->vorticity_velocity_at_nodes(zp, u, v);
+    for (std::size_t k = 0; k < g2; ++k) {
+      double su, sv;
+      if (grid->blocked()[k]) {
+        u[k] = v[k] = 0.0;
+        continue;
+      }
+      if (gi) {
+        su = gi->Su.row(k).dot(sigma) + gi->Sv.row(k).dot(gamma);
+        sv = gi->Sv.row(k).dot(sigma) - gi->Su.row(k).dot(gamma);
+      } else {
+        const vec2 pv = panel_velocity(g, sigma, gamma, grid->nodes()[k]);
+        su = pv.x;
+        sv = pv.y;
+      }
+      u[k] += grid->onset_u()[k] + su;
+      v[k] += grid->onset_v()[k] + sv;
+    }
+  };
+
+  Eigen::VectorXd gamma, gamma_prev;
+  std::vector<vec2> extra;
+  const double scale = onset.speed_scale();
+  const double relax = c.iterate.relaxation;
+  r.converged = !rotational;
+  r.status = solve_status::ok;
+  for (int k = 1; k <= c.iterate.max; ++k) {
+    if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+      r.status = solve_status::canceled;
+      r.message = "canceled";
+      r.converged = false;
+      return r;
+    }
+    zeta_used = zeta_prime;
+    extra.clear();
+    if (rotational && k > 1) {
+      extra.resize(n);
+      for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
+    }
+    gamma = sys->solve_vortices(v0, sigma, extra);
+    r.iterations = k;
+    if (!rotational) break;
+    grid_stream(gamma, zeta_used, psi);
+    zeta_next = grid->transport(psi);
+    for (std::size_t q = 0; q < g2; ++q) zeta_prime[q] += relax * (zeta_next[q] - zeta_prime[q]);
+    if (k > 1) {
+      const double res = (gamma - gamma_prev).cwiseAbs().maxCoeff() / scale;
+      r.residual_history.push_back(res);
+      if (control.progress) control.progress(k, res);
+      if (!std::isfinite(res)) {
+        r.status = solve_status::singular;
+        r.message = "iteration diverged (non-finite vortex strengths)";
+        r.converged = false;
+        return r;
+      }
+      if (res <= c.iterate.tolerance) {
+        r.converged = true;
+        break;
+      }
+    } else if (control.progress) {
+      control.progress(k, 0.0);
+    }
+    gamma_prev = gamma;
+  }
+  if (rotational && !r.converged) {
+    r.status = solve_status::not_converged;
+    r.message = cat("not converged after ", r.iterations, " iterations");
+  }
+
+  if (!extra.empty() && static_cast<int>(extra.size()) != n) extra.clear();
+  const Eigen::VectorXd vs = sys->surface_speed(v0, sigma, gamma, extra);
+
+  // U(y_inf): far-upstream speed on the stagnation streamline.
+  const upstream_point up =
+      find_upstream(g, vs, onset, c.grid_domain, [&](vec2 p) { return onset.stream_function(p); });
+  r.u_upstream = up.speed;
+  r.y_upstream = up.y;
+  r.reference_is_stagnation = c.cp_reference.stagnation_streamline;
+  r.reference_speed = c.cp_reference.stagnation_streamline ? up.speed : c.cp_reference.speed;
+
+  const double head2 = up.speed * up.speed, ref2 = r.reference_speed * r.reference_speed;
+  Eigen::VectorXd cp(n);
+  for (int i = 0; i < n; ++i) cp[i] = (head2 - vs[i] * vs[i]) / ref2;
+  const force_coefficients f = integrate_forces(g, cp, alpha);
+  r.cl = f.cl;
+  r.cd = f.cd;
+  r.cm_le = f.cm_le;
+  r.cm_c4 = f.cm_c4;
+  r.zero_lift_angle_deg = shape.zero_lift_angle * 180.0 / pi;
+
+  r.nodes = g.nodes;
+  r.lower_panels = g.lower;
+  r.upper_panels = g.upper;
+  for (int i = 0; i < n; ++i) {
+    r.x.push_back(g.control[i].x);
+    r.y.push_back(g.control[i].y);
+    r.sigma.push_back(sigma[i]);
+    r.gamma.push_back(gamma[i]);
+    r.vs.push_back(vs[i]);
+    r.cp.push_back(cp[i]);
+  }
+  for (int i = g.lower - 1; i >= 0; --i) {
+    r.lower.x.push_back(g.control[i].x);
+    r.lower.y.push_back(g.control[i].y);
+    r.lower.cp.push_back(cp[i]);
+  }
+  for (int i = g.lower; i < n; ++i) {
+    r.upper.x.push_back(g.control[i].x);
+    r.upper.y.push_back(g.control[i].y);
+    r.upper.cp.push_back(cp[i]);
+  }
+
+  if (c.want_field && grid) {
+    grid_velocity(gamma, zeta_used);
+    if (!rotational) grid_stream(gamma, zeta_used, psi);
+    grid_field fld;
+    fld.n = grid->n();
+    for (std::size_t k = 0; k < g2; ++k) {
+      fld.x.push_back(grid->nodes()[k].x);
+      fld.y.push_back(grid->nodes()[k].y);
+      fld.u.push_back(u[k]);
+      fld.v.push_back(v[k]);
+      fld.onset_vorticity.push_back(grid->onset_vorticity()[k]);
+      fld.vorticity.push_back(grid->onset_vorticity()[k] + (rotational ? zeta_prime[k] : 0.0));
+      fld.stream_function.push_back(psi[k]);
+      fld.inside.push_back(grid->blocked()[k]);
+    }
+    r.field = std::move(fld);
+  }
+
+  // Never hand out a NaN: a non-finite coefficient is a numerical failure.
+  bool finite = finite_all({r.cl, r.cd, r.cm_le, r.cm_c4, r.u_upstream, r.y_upstream, r.reference_speed});
+  for (double x : r.cp) finite = finite && std::isfinite(x);
+  if (!finite) {
+    r = solve_result{};
+    r.status = solve_status::singular;
+    r.message = "non-finite result (numerically singular case)";
+    r.converged = false;
+  }
+  return r;
+}
+
+}  // namespace shearfoil::solver

@@ -109,7 +109,10 @@ struct domain {
 
 struct iteration {
   int max = 100;
-  double tolerance = 1e-4;  // on max |gamma^{k+1} - gamma^k|
+  double tolerance = 1e-4;  // on max |gamma^{k+1} - gamma^k| / U0, gamma the
+                            // system unknowns gamma/2pi, U0 the headwind speed
+  double relaxation = 0.7;  // zeta' <- zeta' + w (zeta'_new - zeta'), 0 < w <= 1
+                            // (the seed has none, w = 1)
 };
 
 // Cp reference speed: the far-upstream speed on the stagnation streamline

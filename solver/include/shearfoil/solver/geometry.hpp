@@ -1,0 +1,75 @@
+// Geometry stage: airfoil shapes (NACA 4-digit, Joukowski, user coordinates),
+// their paneling, and the zero-lift angle.
+//
+// Panel order follows program AIRFOIL (BDYCORD): node 0 is the trailing edge,
+// nodes run along the lower surface to the leading edge (node `lower`) and back
+// along the upper surface to the trailing edge (node N). Traversal is clockwise,
+// so the left-hand normal (-sin theta, cos theta) of each panel points out of the
+// body. Chord = 1, leading edge at the origin, trailing edge at (1, 0).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shearfoil/solver/case.hpp"
+
+namespace shearfoil::solver {
+
+struct panel_geometry {
+  std::vector<vec2> nodes;       // N + 1 nodes, nodes.front() == nodes.back() == TE
+  int lower = 0, upper = 0;      // panels on each surface; N = lower + upper
+  double control_point = 0.6;    // RCP
+  // Per panel j (size N): orientation theta_j = atan2(dy, dx), length l_j,
+  // direction cosines, control point, and the control point's distance from the
+  // panel's start node (RCP*l on the upper surface, (1-RCP)*l on the lower, so
+  // that on both surfaces it sits at RCP from the leading-edge end, as CNTCORD).
+  std::vector<double> theta, length, cos_t, sin_t, cp_offset;
+  std::vector<vec2> control;
+
+  int size() const { return lower + upper; }
+  vec2 normal(int j) const { return {-sin_t[j], cos_t[j]}; }
+  vec2 tangent(int j) const { return {cos_t[j], sin_t[j]}; }
+};
+
+// The nodes of a shape before control points are placed.
+struct airfoil_nodes {
+  std::vector<vec2> nodes;
+  int lower = 0, upper = 0;
+  double zero_lift_angle = 0.0;  // radians, angle of attack of zero lift
+};
+
+// Builds the nodes of `shape` with `lower` and `upper` panels. Throws
+// std::invalid_argument (with a message naming the field) for an unusable shape.
+airfoil_nodes make_airfoil(const airfoil& shape, int lower, int upper);
+
+// Places control points and computes panel orientations; throws
+// std::invalid_argument for zero-length panels or self-crossing contours.
+panel_geometry make_panels(const airfoil_nodes& a, double control_point);
+
+// NACA 4-digit pieces, exposed for tests.
+double naca4_thickness(const naca4& n, double x);            // half thickness y_t(x)
+double naca4_camber(const naca4& n, double x);               // y_c(x)
+double naca4_camber_slope(const naca4& n, double x);         // dy_c/dx
+double naca4_zero_lift_angle(const naca4& n);                // closed form (ZLANGL)
+
+// Thin-airfoil zero-lift angle of a mean line given as (x, y_c) samples with x
+// increasing from 0 to 1: alpha_L0 = -(1/pi) int_0^pi y_c'(x) (cos t - 1) dt,
+// x = (1 - cos t)/2.
+double thin_airfoil_zero_lift_angle(const std::vector<double>& x, const std::vector<double>& yc);
+
+// Joukowski pieces: trailing-edge circle angle, map constant c, zero-lift angle.
+struct joukowski_map {
+  double xz, yz, a, c;      // circle centre, radius, map constant
+  double theta_te;          // circle angle of the trailing edge (= -beta)
+  double theta_le;          // circle angle of the leading edge (min x)
+  double x_min, chord;      // z-plane leading-edge x and chord length
+  vec2 point(double theta) const;  // normalised airfoil point at circle angle
+};
+joukowski_map make_joukowski_map(const joukowski& j);
+
+// Point-in-polygon (even-odd rule) against the closed node polygon.
+bool inside_contour(const std::vector<vec2>& nodes, vec2 p);
+// Distance from p to the nearest panel.
+double distance_to_contour(const std::vector<vec2>& nodes, vec2 p);
+
+}  // namespace shearfoil::solver

@@ -1,0 +1,56 @@
+// Panel-system stage: the onset flow split along and normal to the zero-lift
+// line (chapter II.C, eqs. 2.20-2.21). The component along the zero-lift line
+// (which makes no lift) fixes the source strengths; the normal component, plus
+// the normal velocity of any perturbation vorticity (eq. 3.44), fixes the vortex
+// strengths, with the last row replaced by the Kutta condition of equal surface
+// speed on the two trailing-edge panels (eq. 4.8). Both matrices are LU
+// factorised (partial pivoting) once and reused by every iteration.
+//
+// Unknowns are the seed's sigma/2pi and gamma/2pi.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "shearfoil/solver/geometry.hpp"
+#include "shearfoil/solver/influence.hpp"
+
+namespace shearfoil::solver {
+
+class panel_system {
+ public:
+  // zero_lift_angle: angle of attack of zero lift (radians, negative for
+  // positive camber). Throws std::runtime_error when a matrix is singular.
+  panel_system(const panel_geometry& g, double zero_lift_angle);
+
+  // Source strengths for onset velocities v0 at the control points (eq. 2.20).
+  Eigen::VectorXd solve_sources(const std::vector<vec2>& v0) const;
+  // Vortex strengths (eq. 2.21 with Kutta row 4.8); `extra` is the velocity of
+  // the perturbation vorticity at the control points (empty for none).
+  Eigen::VectorXd solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                                 const std::vector<vec2>& extra) const;
+  // Tangential surface velocity at the control points (eq. 3.45).
+  Eigen::VectorXd surface_speed(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                                const Eigen::VectorXd& gamma, const std::vector<vec2>& extra) const;
+
+  // Mean normal velocity of the onset component normal to the zero-lift line
+  // over the contour (moved from the vortex to the source right-hand side).
+  double normal_flux_excess(const std::vector<vec2>& v0) const;
+
+  const influence_matrices& matrices() const { return m_; }
+  const panel_geometry& geometry() const { return g_; }
+  vec2 zero_lift_direction() const { return et_; }
+  // True when the trailing-edge angle is below cusp_angle and the source
+  // system's last row is replaced by sigma_1 = sigma_N.
+  bool cusped_trailing_edge() const { return cusped_; }
+  static constexpr double cusp_angle = 0.05;  // radians (2.9 deg)
+
+ private:
+  const panel_geometry& g_;
+  influence_matrices m_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> source_lu_, vortex_lu_;
+  vec2 et_, en_;  // unit vectors along and normal to the zero-lift line
+  bool cusped_ = false;
+};
+
+}  // namespace shearfoil::solver

@@ -1,0 +1,80 @@
+// Rotational-iteration stage (chapter IV): the G x G grid over the S x S
+// square, the onset vorticity on it by fourth-order differences (eq. 4.10), the
+// velocity of the perturbation vorticity zeta' = zeta - zeta0 (the area
+// integral of eq. 3.44 and its x, y and tangential forms), the stream function
+// (eq. 4.1) and the transport of vorticity along streamlines from the inflow
+// boundary (VORFLD).
+//
+// Discretisation choices (ours, not the seed's IMSL quadratures):
+//  - zeta' is piecewise constant on the h x h cell around each node; a cell's
+//    velocity is its exact closed form within three cells of the target and a
+//    point vortex of strength zeta' h^2 beyond (relative error < 1e-3 there).
+//    Grid-to-grid velocities use a translation-invariant table of the exact
+//    cell kernel, so one iteration costs O(G^2 * nnz) multiply-adds.
+//  - psi is evaluated in closed form (onset, panels, cells), not by the seed's
+//    line integrals (eq. 4.1) of interpolated velocities: grid lines that pass
+//    next to the stagnation point make those integrals wrong by O(1) there,
+//    which puts the wrong upstream vorticity on exactly the nodes that matter.
+//  - The inflow table (psi, zeta0) along the inflow boundary is refined four
+//    times between nodes by cubic interpolation before the lookup.
+//  - Nodes inside the airfoil (or within 1e-6 chord of it) carry zeta' = 0.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "shearfoil/solver/geometry.hpp"
+#include "shearfoil/solver/onset.hpp"
+
+namespace shearfoil::solver {
+
+class vorticity_grid {
+ public:
+  vorticity_grid(const domain& d, const panel_geometry& g, const onset_field& onset);
+
+  int n() const { return n_; }
+  double h() const { return h_; }
+  vec2 node(int i, int j) const { return {x0_ + i * h_, y0_ + j * h_}; }
+  int index(int i, int j) const { return j * n_ + i; }
+  const std::vector<vec2>& nodes() const { return nodes_; }
+  const std::vector<unsigned char>& blocked() const { return blocked_; }
+  const std::vector<double>& onset_u() const { return u0_; }
+  const std::vector<double>& onset_v() const { return v0_; }
+  const std::vector<double>& onset_vorticity() const { return zeta0_; }
+
+  // Velocity at arbitrary points induced by the cell vorticity zeta_prime.
+  vec2 vorticity_velocity(const std::vector<double>& zeta_prime, vec2 p) const;
+  // Same at every grid node (table convolution).
+  void vorticity_velocity_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& u,
+                                   std::vector<double>& v) const;
+
+  // Stream function of the cell vorticity at p, and at every node.
+  double vorticity_stream(const std::vector<double>& zeta_prime, vec2 p) const;
+  void vorticity_stream_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& psi) const;
+  const std::vector<double>& onset_psi() const { return psi0_; }
+
+  // New perturbation vorticity: each outside node takes the onset vorticity
+  // found on the inflow boundary at its own psi (VORFLD).
+  std::vector<double> transport(const std::vector<double>& psi) const;
+
+ private:
+  int n_;
+  double h_, x0_, y0_;
+  bool draft_down_, draft_up_;
+  std::vector<vec2> nodes_;
+  std::vector<unsigned char> blocked_;
+  onset_field onset_;
+  std::vector<double> u0_, v0_, zeta0_, psi0_;
+  std::vector<double> ku_, kv_, kp_;  // (2n-1)^2 tables of unit-cell velocity and psi
+};
+
+// Fourth-order first derivative of equally spaced samples f at index i (eq.
+// 4.10: central where two neighbours exist on each side, one-sided otherwise).
+double fourth_order_derivative(const double* f, int stride, int count, int i, double h);
+
+// Exact velocity and stream function at p of a square h x h cell of unit
+// vorticity centred at c.
+vec2 cell_velocity_exact(vec2 p, vec2 c, double h);
+double cell_stream_exact(vec2 p, vec2 c, double h);
+
+}  // namespace shearfoil::solver

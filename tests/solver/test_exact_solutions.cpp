@@ -1,0 +1,119 @@
+// Validation against exact solutions by conformal mapping (tests/support):
+// Joukowski airfoils in uniform flow and in linear shear (constant vorticity,
+// so the perturbation is irrotational and the mapping solves it exactly).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "shearfoil/solver.hpp"
+#include "support/joukowski_exact.hpp"
+#include "support/shear_exact.hpp"
+
+using namespace shearfoil::solver;
+namespace ex = shearfoil::testing;
+constexpr double deg = std::numbers::pi / 180.0;
+
+namespace {
+struct setup {
+  double xz, yz, a, alpha_deg;
+};
+const setup symmetric10{-0.092376, 0.0, 1.092376, 10.0};
+const setup cambered4{-0.05, 0.05, 0.5, 4.0};
+
+solve_result run(const setup& s, int panels, headwind onset = uniform_flow{1.0}) {
+  solve_case c;
+  c.shape = joukowski{{s.xz, s.yz}, s.a};
+  c.panels.lower = c.panels.upper = panels / 2;
+  c.alpha_deg = s.alpha_deg;
+  c.onset = onset;
+  return solve(c);
+}
+
+// Largest |Cp - Cp_exact| over control points with x_min <= x <= 0.95.
+template <class Exact>
+double cp_error(const solve_result& r, Exact exact_cp, double x_min = 0.05) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < r.x.size(); ++i) {
+    if (r.x[i] < x_min || r.x[i] > 0.95) continue;
+    worst = std::max(worst, std::abs(r.cp[i] - exact_cp(ex::Vec2{r.x[i], r.y[i]})));
+  }
+  return worst;
+}
+}  // namespace
+
+class UniformJoukowski : public ::testing::TestWithParam<setup> {};
+
+TEST_P(UniformJoukowski, LiftWithinHalfPercentAndCpWithinTwoHundredthsAt100Panels) {
+  const setup s = GetParam();
+  const ex::JoukowskiExact foil(s.xz, s.yz, s.a);
+  const solve_result r = run(s, 100);
+  ASSERT_EQ(r.status, solve_status::ok) << r.message;
+  EXPECT_NEAR(r.cl / foil.cl(s.alpha_deg * deg), 1.0, 0.005);
+  auto exact = [&](ex::Vec2 p) { return foil.cpNearest(p, s.alpha_deg * deg); };
+  // Within 0.02 from x = 0.1 on; between 0.05 and 0.1, on the suction peak of
+  // the symmetric section at 10 deg (Cp = -2.7, dCp/dx = 17), the seed's
+  // RCP = 0.6 gives 0.021 at x = 0.0625 (0.012 with RCP = 0.55): allow 0.025.
+  EXPECT_LT(cp_error(r, exact, 0.1), 0.02);
+  EXPECT_LT(cp_error(r, exact, 0.05), 0.025);
+  EXPECT_NEAR(r.zero_lift_angle_deg, foil.zeroLiftAlpha() / deg, 1e-6);
+  EXPECT_LT(std::abs(r.cd), 0.01);
+  // Moments about the leading edge and quarter chord (the origin and (0.25, 0);
+  // the exact leading edge of the cambered section is 0.002 c above the origin).
+  EXPECT_NEAR(r.cm_le, foil.cmAbout(s.alpha_deg * deg, {0.0, 0.0}), 0.01);
+  EXPECT_NEAR(r.cm_c4, foil.cmAbout(s.alpha_deg * deg, {0.25, 0.0}), 0.01);
+}
+
+TEST_P(UniformJoukowski, ErrorFallsAsPanelsAreRefined) {
+  const setup s = GetParam();
+  const ex::JoukowskiExact foil(s.xz, s.yz, s.a);
+  double prev_cl = INFINITY, prev_cp = INFINITY;
+  for (int n : {20, 50, 100, 200, 400}) {
+    const solve_result r = run(s, n);
+    ASSERT_EQ(r.status, solve_status::ok) << n;
+    const double e_cl = std::abs(r.cl - foil.cl(s.alpha_deg * deg));
+    const double e_cp = cp_error(r, [&](ex::Vec2 p) { return foil.cpNearest(p, s.alpha_deg * deg); });
+    // Cl errors of the cambered section are below 0.1% from 50 panels on and
+    // change sign; require them to stay there, and the Cp error to fall.
+    if (n >= 100) EXPECT_LT(e_cl, std::max(prev_cl, 0.001 * foil.cl(s.alpha_deg * deg))) << n;
+    EXPECT_LT(e_cp, prev_cp) << n;
+    prev_cl = e_cl;
+    prev_cp = e_cp;
+  }
+  EXPECT_LT(prev_cl / foil.cl(s.alpha_deg * deg), 0.002);  // 400 panels
+}
+
+INSTANTIATE_TEST_SUITE_P(Seed, UniformJoukowski, ::testing::Values(symmetric10, cambered4),
+                         [](const auto& info) { return info.param.yz == 0.0 ? "Symmetric10deg" : "Cambered4deg"; });
+
+struct shear_setup {
+  setup foil;
+  double U0, k;
+  const char* name;
+};
+class LinearShearJoukowski : public ::testing::TestWithParam<shear_setup> {};
+
+TEST_P(LinearShearJoukowski, LiftAndCpMatchTheConformalMappingSolution) {
+  const shear_setup s = GetParam();
+  const ex::JoukowskiExact foil(s.foil.xz, s.foil.yz, s.foil.a);
+  const ex::LinearShearExact exact(foil, s.U0, s.k, s.foil.alpha_deg * deg);
+  solve_case c;
+  c.shape = joukowski{{s.foil.xz, s.foil.yz}, s.foil.a};
+  c.alpha_deg = s.foil.alpha_deg;
+  c.onset = linear_shear{s.U0, s.k};
+  c.cp_reference = reference{false, s.U0};  // lift referred to U0 (the head cancels)
+  const solve_result r = solve(c);
+  ASSERT_EQ(r.status, solve_status::ok) << r.message;
+  EXPECT_EQ(r.iterations, 1);  // constant vorticity: no iteration
+  const ex::PressureForces f = exact.pressureForces(r.u_upstream, s.U0);
+  EXPECT_NEAR(r.cl, f.cl, 0.01 * std::max(1.0, std::abs(f.cl))) << "exact " << f.cl;
+  EXPECT_LT(cp_error(r, [&](ex::Vec2 p) { return exact.cpNearest(p, r.u_upstream, s.U0); }), 0.03);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Exact, LinearShearJoukowski,
+    ::testing::Values(shear_setup{{-0.092376, 0.0, 1.092376, 0.0}, 1.0, 0.5, "SymmetricK05"},
+                      shear_setup{{-0.092376, 0.0, 1.092376, 0.0}, 1.0, -0.5, "SymmetricKm05"},
+                      shear_setup{{-0.092376, 0.0, 1.092376, 6.0}, 1.0, 0.3, "Symmetric6degK03"},
+                      shear_setup{{-0.05, 0.05, 0.5, 4.0}, 5.26, 1.0, "Cambered4degK1"}),
+    [](const auto& info) { return info.param.name; });
