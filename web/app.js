@@ -672,6 +672,7 @@
     follow_token += 1;  // stop following any earlier job
     clear_result('Solving…');
     $('#status').textContent = 'Submitting…';
+    $('#status').dataset.state = 'submitting';
     try {
       const response = await api('POST', '/v1/jobs', doc);
       if (response.status !== 202 && response.status !== 200 && response.status !== 201) {
@@ -779,6 +780,8 @@
   function show_job(job_id) {
     clear_errors();
     clear_result('Loading…');
+    $('#status').textContent = `Job ${job_id}: loading…`;
+    $('#status').dataset.state = 'loading';
     max_iterations = null;
     mark_selected_row(job_id);
     follow(job_id, null).catch((error) => show_general_error('Network error', [String(error)]));

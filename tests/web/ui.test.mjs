@@ -4,7 +4,8 @@
 // solves, the Cl on the page is the API's, the plots are drawn, a bad value is
 // reported next to its field, and the recent-jobs table shows a job's result.
 // Run: SHEARFOIL_BIN=build/server/shearfoil node --test ui.test.mjs
-// A screenshot of each state is kept in tests/web/artifacts/ (not committed).
+// A screenshot of each state and the server's log are kept in
+// tests/web/artifacts/ (not committed).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
@@ -118,10 +119,14 @@ before(async () => {
 }, { timeout: 60000 });
 
 after(async () => {
+  const died = server && (server.exitCode !== null || server.signalCode !== null);
+  if (died) console.error(`shearfoil serve died during the test (${server.exitCode ?? server.signalCode}):\n${server_log}`);
   try {
     if (context) await Promise.race([context.close(), new Promise((resolve) => setTimeout(resolve, 10000))]);
   } finally {
     await stop_server();
+    fs.mkdirSync(ARTIFACTS, { recursive: true });
+    fs.writeFileSync(path.join(ARTIFACTS, 'server.log'), server_log);
     if (work_dir) fs.rmSync(work_dir, { recursive: true, force: true });
   }
 });
@@ -231,6 +236,7 @@ test('the onset and airfoil parameters shown follow the chosen type, and a Gauss
   await page.click('#submit');
   await page.waitForSelector('#status[data-state="succeeded"], #status[data-state="failed"]', { timeout: 60000 });
   assert.equal(await page.getAttribute('#status', 'data-state'), 'succeeded', await page.textContent('#status'));
+  await page.waitForSelector('.result-panel[data-job]');
   const job_id = await page.getAttribute('.result-panel', 'data-job');
   const result = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/result`);
   assert.ok(result.iterations > 0, 'a Gaussian jet needs the rotational iteration');
