@@ -440,7 +440,8 @@ error_kind classify(const std::string& d) {
   return error_kind::leaf;
 }
 
-// The name between the first pair of single quotes of a valijson message.
+// The name quoted in a valijson message ("Missing required property 'x'."):
+// from the first single quote to the last.
 std::string quoted_name(const std::string& d) {
   auto a = d.find('\'');
   auto b = d.rfind('\'');
