@@ -1,7 +1,11 @@
 # Solver tests: one executable per stage plus the validation suites against
 # exact solutions and the dissertation's published numbers.
-foreach(t geometry influence rotational exact_solutions)
+foreach(t geometry influence rotational exact_solutions seed_results properties)
   shearfoil_add_test(solver_${t}_test
     SOURCES test_${t}.cpp
     LIBS shearfoil_solver shearfoil_test_support)
 endforeach()
+find_package(nlohmann_json 3.11 REQUIRED)
+target_link_libraries(solver_seed_results_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(solver_seed_results_test PRIVATE
+  SHEARFOIL_SEED_RESULTS="${CMAKE_CURRENT_SOURCE_DIR}/data/seed-results.json")

@@ -1,0 +1,202 @@
+// Physical and numerical properties of solve(): Kutta, zero drag, speed-scale
+// independence, rotation equivalence, asymmetric paneling, grid convergence,
+// the control contract (progress, cancel, not-converged, determinism) and
+// input validation.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <numbers>
+
+#include "shearfoil/solver.hpp"
+#include "shearfoil/solver/geometry.hpp"
+#include "shearfoil/solver/panel_system.hpp"
+
+using namespace shearfoil::solver;
+constexpr double deg = std::numbers::pi / 180.0;
+
+namespace {
+solve_case naca(double m, double p, double t, double alpha, int lower = 50, int upper = 50) {
+  solve_case c;
+  c.shape = naca4{m, p, t};
+  c.alpha_deg = alpha;
+  c.panels.lower = lower;
+  c.panels.upper = upper;
+  return c;
+}
+solve_case jet(double U0, double a, double d, int grid = 41) {
+  solve_case c;
+  c.shape = joukowski{{-0.05, 0.05}, 0.5};
+  c.onset = gaussian_jet{U0, a, d};
+  c.grid_domain.grid = grid;
+  return c;
+}
+}  // namespace
+
+TEST(Properties, KuttaEqualPressureOnTheTwoTrailingEdgePanels) {
+  std::vector<solve_case> cases{naca(0, 0, 0.12, 10), naca(0.02, 0.4, 0.12, 4), jet(3.5, 2.765, 1.0)};
+  solve_case shear = naca(0.02, 0.4, 0.12, 2);
+  shear.onset = linear_shear{1.0, 0.4};
+  cases.push_back(shear);
+  for (const solve_case& c : cases) {
+    const solve_result r = solve(c);
+    ASSERT_EQ(r.status, solve_status::ok) << r.message;
+    EXPECT_NEAR(r.cp.front(), r.cp.back(), 1e-9);
+    EXPECT_NEAR(r.vs.front(), -r.vs.back(), 1e-9);
+  }
+}
+
+TEST(Properties, InviscidDragIsSmallInUniformFlow) {
+  for (const solve_case& c : {naca(0, 0, 0.12, 10), naca(0.02, 0.4, 0.12, 4), naca(0.04, 0.4, 0.15, 8)}) {
+    const solve_result r = solve(c);
+    EXPECT_LT(std::abs(r.cd), 0.02) << r.cd;
+  }
+}
+
+TEST(Properties, PressureCoefficientsDoNotDependOnTheSpeedScale) {
+  solve_case a = naca(0.02, 0.4, 0.12, 4), b = a;
+  b.onset = uniform_flow{37.5};
+  const solve_result ra = solve(a), rb = solve(b);
+  for (std::size_t i = 0; i < ra.cp.size(); ++i) EXPECT_NEAR(ra.cp[i], rb.cp[i], 1e-10);
+  EXPECT_NEAR(ra.cl, rb.cl, 1e-10);
+  // A rotational case: same jet shape, speeds 1 and 3.5 (tolerance is relative).
+  const solve_result ja = solve(jet(1.0, 1.0, 1.0)), jb = solve(jet(3.5, 1.0, 1.0));
+  EXPECT_EQ(ja.iterations, jb.iterations);
+  EXPECT_NEAR(ja.cl, jb.cl, 1e-6);
+  for (std::size_t i = 0; i < ja.cp.size(); ++i) EXPECT_NEAR(ja.cp[i], jb.cp[i], 1e-6);
+}
+
+TEST(Properties, UniformFlowAtAlphaEqualsTheAirfoilRotatedByMinusAlpha) {
+  // Surface speeds of the airfoil at alpha in a horizontal-rotated stream must
+  // equal those of the airfoil pitched nose-up by alpha in a horizontal stream.
+  const double alpha = 7.0 * deg;
+  const airfoil_nodes a = make_airfoil(naca4{0.02, 0.4, 0.12}, 40, 40);
+  airfoil_nodes rot = a;
+  for (vec2& p : rot.nodes) p = {std::cos(alpha) * p.x + std::sin(alpha) * p.y, -std::sin(alpha) * p.x + std::cos(alpha) * p.y};
+  rot.zero_lift_angle = a.zero_lift_angle - alpha;
+  const panel_geometry g = make_panels(a, 0.6), gr = make_panels(rot, 0.6);
+  const panel_system sa(g, a.zero_lift_angle), sr(gr, rot.zero_lift_angle);
+  const std::vector<vec2> va(g.size(), vec2{std::cos(alpha), std::sin(alpha)}), vr(g.size(), vec2{1.0, 0.0});
+  const auto siga = sa.solve_sources(va), sigr = sr.solve_sources(vr);
+  const auto gama = sa.solve_vortices(va, siga, {}), gamr = sr.solve_vortices(vr, sigr, {});
+  const auto vsa = sa.surface_speed(va, siga, gama, {}), vsr = sr.surface_speed(vr, sigr, gamr, {});
+  for (int i = 0; i < g.size(); ++i) EXPECT_NEAR(vsa[i], vsr[i], 1e-10) << i;
+  // And through solve(): alpha rotates the onset about the leading edge.
+  const solve_result r = solve(naca(0.02, 0.4, 0.12, 7.0, 40, 40));
+  for (int i = 0; i < g.size(); ++i) EXPECT_NEAR(r.vs[i], vsa[i], 1e-10) << i;
+}
+
+TEST(Properties, NineteenTwentyNinePanelingOfNaca0012HasNoTrailingEdgeCrossing) {
+  const solve_result r = solve(naca(0, 0, 0.12, 10, 19, 29));
+  ASSERT_EQ(r.status, solve_status::ok);
+  ASSERT_EQ(r.lower.x.size(), 19u);
+  ASSERT_EQ(r.upper.x.size(), 29u);
+  // Lower-surface Cp stays above the upper-surface Cp (interpolated) back to the TE.
+  for (std::size_t i = 0; i < r.lower.x.size(); ++i) {
+    const double x = r.lower.x[i];
+    if (x < 0.2) continue;
+    std::size_t k = 1;
+    while (k + 1 < r.upper.x.size() && r.upper.x[k] < x) ++k;
+    const double t = (x - r.upper.x[k - 1]) / (r.upper.x[k] - r.upper.x[k - 1]);
+    const double cu = r.upper.cp[k - 1] + t * (r.upper.cp[k] - r.upper.cp[k - 1]);
+    EXPECT_GT(r.lower.cp[i], cu - 0.01) << "x = " << x;
+  }
+  EXPECT_NEAR(r.cl, solve(naca(0, 0, 0.12, 10)).cl, 0.02);
+}
+
+TEST(Properties, GridRefinementChangesLiftByLessThanOneAndAHalfPercent) {
+  const double c21 = solve(jet(1.0, 0.5, 1.0, 21)).cl, c41 = solve(jet(1.0, 0.5, 1.0, 41)).cl,
+               c81 = solve(jet(1.0, 0.5, 1.0, 81)).cl;
+  EXPECT_LT(std::abs(c41 / c21 - 1.0), 0.015);
+  EXPECT_LT(std::abs(c81 / c41 - 1.0), 0.015);
+  // The Appendix E jet (a = 2.765): 41 -> 81 within 1.5% (21 -> 41 is 3.6%).
+  EXPECT_LT(std::abs(solve(jet(3.5, 2.765, 1.0, 81)).cl / solve(jet(3.5, 2.765, 1.0, 41)).cl - 1.0), 0.015);
+}
+
+TEST(Properties, ConstantVorticityNeedsNoIteration) {
+  solve_case c = naca(0.02, 0.4, 0.12, 3);
+  c.onset = linear_shear{2.0, 0.5};
+  c.vertical_draft = draft{draft_shape::linear, 0.3, 0.05, 0, 1, true};
+  const solve_result r = solve(c);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.residual_history.empty());
+}
+
+TEST(Properties, ProgressCancelNotConvergedAndDeterminism) {
+  std::vector<std::pair<int, double>> seen;
+  solve_control ctl;
+  ctl.progress = [&](int k, double res) { seen.emplace_back(k, res); };
+  const solve_result r = solve(jet(3.5, 2.765, 1.0), ctl);
+  ASSERT_EQ(r.status, solve_status::ok);
+  ASSERT_EQ(static_cast<int>(seen.size()), r.iterations);
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i].first, static_cast<int>(i) + 1);
+  EXPECT_EQ(r.residual_history.size(), seen.size() - 1);
+
+  std::atomic<bool> stop{false};
+  solve_control cancel;
+  cancel.cancel = &stop;
+  cancel.progress = [&](int k, double) { if (k == 2) stop = true; };
+  const solve_result rc = solve(jet(3.5, 2.765, 1.0), cancel);
+  EXPECT_EQ(rc.status, solve_status::canceled);
+  EXPECT_FALSE(rc.converged);
+
+  solve_case few = jet(3.5, 2.765, 1.0);
+  few.iterate.max = 3;
+  const solve_result rn = solve(few);
+  EXPECT_EQ(rn.status, solve_status::not_converged);
+  EXPECT_FALSE(rn.converged);
+  EXPECT_EQ(rn.iterations, 3);
+  EXPECT_EQ(rn.residual_history.size(), 2u);
+  EXPECT_TRUE(std::isfinite(rn.cl));
+
+  const solve_result r2 = solve(jet(3.5, 2.765, 1.0));
+  EXPECT_EQ(r.cl, r2.cl);  // bit-for-bit
+  EXPECT_EQ(r.cp, r2.cp);
+}
+
+TEST(Properties, ExtremeButValidInputsGiveFiniteNumbersOrAStatus) {
+  std::vector<solve_case> cases;
+  cases.push_back(naca(0, 0, 0.12, 30, 2, 2));
+  cases.push_back(naca(0.09, 0.9, 0.5, -30, 3, 5));
+  solve_case fine = naca(0, 0, 0.01, 0, 500, 500);
+  fine.panels.control_point = 1.0;
+  cases.push_back(fine);
+  solve_case fast = naca(0.02, 0.4, 0.12, 4);
+  fast.onset = uniform_flow{1e4};
+  cases.push_back(fast);
+  solve_case slow = fast;
+  slow.onset = uniform_flow{1e-6};
+  cases.push_back(slow);
+  solve_case reversed = naca(0.02, 0.4, 0.12, 0);
+  reversed.onset = linear_shear{1.0, 3.0};  // reversed flow in part of the square
+  cases.push_back(reversed);
+  solve_case nearly_stalled_jet = jet(1.0, -0.9, 0.3, 21);
+  cases.push_back(nearly_stalled_jet);
+  for (const solve_case& c : cases) {
+    const solve_result r = solve(c);
+    if (r.status == solve_status::ok || r.status == solve_status::not_converged) {
+      EXPECT_TRUE(std::isfinite(r.cl) && std::isfinite(r.cd) && std::isfinite(r.cm_le) && std::isfinite(r.u_upstream));
+      for (double x : r.cp) EXPECT_TRUE(std::isfinite(x));
+    } else {
+      EXPECT_FALSE(r.message.empty());
+    }
+  }
+}
+
+TEST(Properties, ValidationNamesTheField) {
+  solve_case c;
+  c.panels.control_point = 0.5;
+  EXPECT_EQ(validate(c).rfind("control_point", 0), 0u);
+  c = solve_case{};
+  c.onset = uniform_flow{-1.0};
+  EXPECT_EQ(validate(c).rfind("onset.speed", 0), 0u);
+  c = solve_case{};
+  c.grid_domain.grid = 400;
+  EXPECT_EQ(validate(c).rfind("domain.grid", 0), 0u);
+  c = solve_case{};
+  c.panels.lower = 1500;
+  c.panels.upper = 1500;
+  EXPECT_EQ(validate(c).rfind("panels", 0), 0u);
+  EXPECT_EQ(solve(c).status, solve_status::bad_input);
+}
