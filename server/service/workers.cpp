@@ -246,7 +246,7 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
 
   solver::solve_result result;
   try {
-    result = solver::solve(*parsed.value, control);
+    result = options_.solve ? options_.solve(*parsed.value, control) : solver::solve(*parsed.value, control);
   } catch (const std::exception& e) {
     finish_failed(std::string("solver raised an exception: ") + e.what());
     return;

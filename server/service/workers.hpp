@@ -25,6 +25,7 @@
 
 #include "service/job_store.hpp"
 #include "service/metrics.hpp"
+#include "shearfoil/solver/solve.hpp"
 
 namespace shearfoil::server {
 
@@ -34,6 +35,9 @@ struct worker_options {
   std::int64_t progress_interval_ms = 200;
   int max_attempts = 3;
   std::string owner_prefix;  // unique per process; worker i owns "<prefix>/w<i>"
+  // Test seam: the solve to run (default solver::solve), so tests can make it
+  // throw, hang until canceled, or report progress at will.
+  std::function<solver::solve_result(const solver::solve_case&, const solver::solve_control&)> solve;
 };
 
 // Called on a worker thread whenever a job reaches a terminal state.

@@ -24,8 +24,14 @@ shearfoil_add_test(service_process_test
   SOURCES process_test.cpp
   LIBS shearfoil_service)
 
-foreach(t service_job_store_test service_units_test service_api_test service_fuzz_test service_process_test)
+shearfoil_add_test(service_workers_test
+  SOURCES workers_test.cpp
+  LIBS shearfoil_service)
+
+foreach(t service_job_store_test service_units_test service_api_test service_fuzz_test
+          service_process_test service_workers_test)
   target_compile_definitions(${t} PRIVATE ${_service_test_defs})
 endforeach()
-# The crash and shutdown tests run the real executable.
+# These run the real executable (`shearfoil solve` for comparison, `serve` as a subprocess).
 add_dependencies(service_process_test shearfoil)
+add_dependencies(service_api_test shearfoil)

@@ -491,10 +491,12 @@ TEST(Api, PaginationVisitsEveryJobOnceNewestFirst) {
     json batch = json::array();
     for (int i = 0; i < 77; ++i) batch.push_back(uniform_case(0.1 * i));
     auto r = post_json(c, "/v1/jobs:batch", batch);
-    ASSERT_EQ(r->status, 202);
-    for (auto& j : body_json(r)["jobs"]) submitted.push_back(j["id"]);
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 202) << r->body;
+    for (auto& j : json(body_json(r)["jobs"])) submitted.push_back(j["id"]);
   }
   // Cancel a few so that a status filter has something to filter.
+  ASSERT_EQ(submitted.size(), 231u);
   std::set<std::string> canceled;
   for (int i = 0; i < 231; i += 10) {
     c.Post(("/v1/jobs/" + submitted[i] + "/cancel").c_str());

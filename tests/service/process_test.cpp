@@ -83,7 +83,7 @@ TEST(Process, KillDashNineMidRunThenRestartLosesNothing) {
       auto r = post_json(c, "/v1/jobs:batch", mixed_batch(b, 100));
       ASSERT_TRUE(r);
       ASSERT_EQ(r->status, 202) << r->body;
-      for (auto& j : body_json(r)["jobs"]) ids.insert(j["id"]);
+      for (auto& j : json(body_json(r)["jobs"])) ids.insert(j["id"]);
     }
     ASSERT_EQ(ids.size(), 500u);
     wait_count(db, terminal_count, 40, std::chrono::seconds(60));

@@ -115,6 +115,7 @@ class test_server {
 
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
+    c.set_tcp_nodelay(true);  // else Nagle holds the body behind the headers' delayed ACK (40 ms)
     c.set_connection_timeout(5);
     c.set_read_timeout(60);
     c.set_write_timeout(10);
@@ -246,6 +247,7 @@ class serve_process {
   }
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
+    c.set_tcp_nodelay(true);
     c.set_connection_timeout(5);
     c.set_read_timeout(30);
     return c;

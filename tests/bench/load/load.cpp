@@ -178,7 +178,11 @@ void throughput(const options& o, const fs::path& dir) {
           done = s == "succeeded" || s == "failed" || s == "canceled";
           if (!done && o.poll_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(o.poll_ms));
         }
-        auto res = done ? c.Get(("/v1/jobs/" + id + "/result").c_str()) : httplib::Result();
+        if (!done) {
+          ++errors;
+          continue;
+        }
+        auto res = c.Get(("/v1/jobs/" + id + "/result").c_str());
         if (!res || res->status != 200) {
           ++errors;
           continue;
