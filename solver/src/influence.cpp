@@ -62,30 +62,40 @@ double wrap(double a) {  // to (-pi, pi]
 double downstream_cut_angle(double x, double y) { return std::atan2(-y, -x) + pi; }
 }  // namespace
 
-panel_stream unit_stream(const panel_geometry& g, int j, vec2 p, vec2 c) {
+namespace {
+// The panel stream functions with the reference angle of p - c given, so that
+// callers evaluating many panels at one point compute it once. Shares the two
+// logarithms and arctangents between the source and the vortex integrals.
+panel_stream unit_stream_ref(const panel_geometry& g, int j, vec2 p, double ref) {
   const double cs = g.cos_t[j], sn = g.sin_t[j], l = g.length[j];
   const vec2 o = g.nodes[j];
   const double x = cs * (p.x - o.x) + sn * (p.y - o.y);
   const double z = -sn * (p.x - o.x) + cs * (p.y - o.y);
-  // int_0^l atan2(z, x - s) ds = G(x) - G(x - l), G(w) = w atan2(z, w) + z/2 ln(w^2 + z^2)
-  auto G = [z](double w) {
-    const double r2 = w * w + z * z;
-    return w * std::atan2(z, w) + (r2 > 0.0 ? 0.5 * z * std::log(r2) : 0.0);
-  };
-  // int_0^l ln r ds = L(x) - L(x - l), L(w) = w/2 ln(w^2 + z^2) - w + z atan(w/z)
-  auto L = [z](double w) {
-    const double r2 = w * w + z * z;
-    return (r2 > 0.0 ? 0.5 * w * std::log(r2) : 0.0) - w + (z != 0.0 ? z * std::atan(w / z) : 0.0);
-  };
+  const double w0 = x, w1 = x - l;
+  const double r0 = w0 * w0 + z * z, r1 = w1 * w1 + z * z;
+  const double ln0 = r0 > 0.0 ? std::log(r0) : 0.0, ln1 = r1 > 0.0 ? std::log(r1) : 0.0;
+  const double a0 = std::atan2(z, w0), a1 = std::atan2(z, w1);
+  // Source: int_0^l atan2(z, x - s) ds = G(x) - G(x - l), G(w) = w atan2(z, w) + z/2 ln(w^2 + z^2).
+  const double G = (w0 * a0 + 0.5 * z * ln0) - (w1 * a1 + 0.5 * z * ln1);
+  // Vortex: int_0^l ln r ds = L(x) - L(x - l), L(w) = w/2 ln(w^2 + z^2) - w + z atan(w/z),
+  // and z atan(w/z) = z (pi/2 sign z - atan2(z, w)) for z != 0.
+  double L = 0.5 * (w0 * ln0 - w1 * ln1) - (w0 - w1);
+  if (z != 0.0) L += z * ((a1 - a0));  // the pi/2 terms cancel in the difference
   panel_stream s;
-  s.vortex = L(x) - L(x - l);
+  s.vortex = L;
   // Local angles are continuous along the panel; shift them so the angle at
   // mid-panel, measured from the direction of p - c, lies in (-pi, pi].
-  const double mid_local = std::atan2(z, x - 0.5 * l);
-  const double ref = std::atan2(p.y - c.y, p.x - c.x);
+  // (Any angle between a0 and a1 lies on the same branch as the mid-panel
+  // angle unless p is on the segment from the panel to c, inside the body.)
+  const double mid_local = 0.5 * (a0 + a1);
   const double shift = wrap(mid_local + g.theta[j] - ref) - mid_local;
-  s.source = G(x) - G(x - l) + l * shift;
+  s.source = G + l * shift;
   return s;
+}
+}  // namespace
+
+panel_stream unit_stream(const panel_geometry& g, int j, vec2 p, vec2 c) {
+  return unit_stream_ref(g, j, p, std::atan2(p.y - c.y, p.x - c.x));
 }
 
 vec2 interior_point(const panel_geometry& g) {
@@ -104,9 +114,11 @@ stream_influence point_stream_influence(const panel_geometry& g, const std::vect
   const int n = g.size(), k = static_cast<int>(points.size());
   const vec2 c = interior_point(g);
   stream_influence f{Eigen::MatrixXd(k, n), Eigen::MatrixXd(k, n)};
+  std::vector<double> ref(k);
+  for (int i = 0; i < k; ++i) ref[i] = std::atan2(points[i].y - c.y, points[i].x - c.x);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < k; ++i) {
-      const panel_stream s = unit_stream(g, j, points[i], c);
+      const panel_stream s = unit_stream_ref(g, j, points[i], ref[i]);
       f.Ps(i, j) = s.source;
       f.Pv(i, j) = s.vortex;
     }
@@ -123,8 +135,9 @@ double panel_stream_function(const panel_geometry& g, const Eigen::VectorXd& sig
                              vec2 p) {
   const vec2 c = interior_point(g);
   double psi = net_source_stream(g, sigma, p, c);
+  const double ref = std::atan2(p.y - c.y, p.x - c.x);
   for (int j = 0; j < g.size(); ++j) {
-    const panel_stream s = unit_stream(g, j, p, c);
+    const panel_stream s = unit_stream_ref(g, j, p, ref);
     psi += sigma[j] * s.source + gamma[j] * s.vortex;
   }
   return psi;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <unsupported/Eigen/FFT>
+
 namespace shearfoil::solver {
 namespace {
 
@@ -39,6 +41,82 @@ double cubic_at(const std::vector<double>& f, std::size_t k, double t) {
 }
 
 }  // namespace
+
+struct grid_convolver::impl {
+  int n, m;
+  std::vector<std::vector<double>> kernel;   // (2n-1)^2 tables, for direct sums
+  mutable std::vector<Eigen::VectorXcd> kernel_hat;  // m*m spectra, row-major, made on first use
+  mutable Eigen::FFT<double> fft;
+  void prepare() const;
+
+  // In-place 2-D transform of an m x m row-major complex array.
+  void transform(std::vector<std::complex<double>>& a, bool inverse) const {
+    std::vector<std::complex<double>> line(m), out(m);
+    for (int pass = 0; pass < 2; ++pass)
+      for (int r = 0; r < m; ++r) {
+        for (int c = 0; c < m; ++c) line[c] = pass == 0 ? a[r * m + c] : a[c * m + r];
+        if (inverse) fft.inv(out, line);
+        else fft.fwd(out, line);
+        for (int c = 0; c < m; ++c) (pass == 0 ? a[r * m + c] : a[c * m + r]) = out[c];
+      }
+  }
+};
+
+grid_convolver::grid_convolver(int n, const std::vector<std::vector<double>>& kernels) : p_(std::make_unique<impl>()) {
+  p_->n = n;
+  p_->m = 2 * n - 1;  // any size >= 2n - 1 avoids wrap-around
+  p_->kernel = kernels;
+}
+
+void grid_convolver::impl::prepare() const {
+  if (!kernel_hat.empty()) return;
+  for (const auto& k : kernel) {
+    // Offset d in [-(n-1), n-1] goes to index d mod m (circular embedding).
+    std::vector<std::complex<double>> a(static_cast<std::size_t>(m) * m);
+    for (int dj = -(n - 1); dj <= n - 1; ++dj)
+      for (int di = -(n - 1); di <= n - 1; ++di)
+        a[((dj + m) % m) * m + (di + m) % m] = k[(dj + n - 1) * (2 * n - 1) + (di + n - 1)];
+    transform(a, false);
+    kernel_hat.emplace_back(Eigen::Map<Eigen::VectorXcd>(a.data(), static_cast<Eigen::Index>(a.size())));
+  }
+}
+
+grid_convolver::~grid_convolver() = default;
+
+void grid_convolver::apply(const std::vector<double>& f, int k, std::vector<double>& out) const {
+  const int n = p_->n, m = p_->m;
+  // Sparse or small fields are cheaper summed directly: nnz * n^2
+  // multiply-adds against the FFT pair, which with kissfft costs about
+  // 40 m^2 log2 m of the same (measured with callgrind).
+  std::size_t nnz = 0;
+  for (double x : f) nnz += x != 0.0;
+  if (static_cast<double>(nnz) * n * n < 40.0 * m * m * std::log2(double(m))) {
+    out.assign(static_cast<std::size_t>(n) * n, 0.0);
+    const std::vector<double>& K = p_->kernel[k];
+    for (int sj = 0; sj < n; ++sj)
+      for (int si = 0; si < n; ++si) {
+        const double z = f[static_cast<std::size_t>(sj) * n + si];
+        if (z == 0.0) continue;
+        for (int tj = 0; tj < n; ++tj) {
+          const double* kr = &K[(tj - sj + n - 1) * m + (n - 1 - si)];
+          double* o = &out[static_cast<std::size_t>(tj) * n];
+          for (int ti = 0; ti < n; ++ti) o[ti] += z * kr[ti];
+        }
+      }
+    return;
+  }
+  p_->prepare();
+  std::vector<std::complex<double>> a(static_cast<std::size_t>(m) * m);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) a[j * m + i] = f[static_cast<std::size_t>(j) * n + i];
+  p_->transform(a, false);
+  const Eigen::VectorXcd& kh = p_->kernel_hat[k];
+  for (std::size_t q = 0; q < a.size(); ++q) a[q] *= kh[static_cast<Eigen::Index>(q)];
+  p_->transform(a, true);
+  out.resize(static_cast<std::size_t>(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(j) * n + i] = a[j * m + i].real();
+}
 
 vec2 cell_velocity_exact(vec2 p, vec2 c, double h) {
   // u = -(1/2pi) int int (y - y')/r^2, v = (1/2pi) int int (x - x')/r^2 over the cell.
@@ -94,17 +172,26 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
     }
   // Kernel tables for node-to-node offsets (di, dj) in [-(n-1), n-1].
   const int m = 2 * n - 1;
-  ku_.resize(static_cast<std::size_t>(m) * m);
-  kv_.resize(ku_.size());
-  kp_.resize(ku_.size());
+  std::vector<std::vector<double>> k(3, std::vector<double>(static_cast<std::size_t>(m) * m));
   for (int dj = -(n - 1); dj <= n - 1; ++dj)
     for (int di = -(n - 1); di <= n - 1; ++di) {
       const vec2 v = cell_velocity_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
-      const int k = (dj + n - 1) * m + (di + n - 1);
-      ku_[k] = v.x;
-      kv_[k] = v.y;
-      kp_[k] = cell_stream_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
+      const int q = (dj + n - 1) * m + (di + n - 1);
+      k[0][q] = v.x;
+      k[1][q] = v.y;
+      k[2][q] = cell_stream_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
     }
+  conv_ = std::make_shared<grid_convolver>(n, k);
+}
+
+vec2 vorticity_grid::unit_cell_velocity(std::size_t k, vec2 p) const {
+  const vec2 c = nodes_[k];
+  const double dx = p.x - c.x, dy = p.y - c.y, r2 = dx * dx + dy * dy;
+  if (r2 > 9.0 * h_ * h_) {
+    const double s = h_ * h_ / (two_pi * r2);
+    return {-s * dy, s * dx};
+  }
+  return cell_velocity_exact(p, c, h_);
 }
 
 vec2 vorticity_grid::vorticity_velocity(const std::vector<double>& zp, vec2 p) const {
@@ -130,24 +217,8 @@ vec2 vorticity_grid::vorticity_velocity(const std::vector<double>& zp, vec2 p) c
 
 void vorticity_grid::vorticity_velocity_at_nodes(const std::vector<double>& zp, std::vector<double>& u,
                                                  std::vector<double>& v) const {
-  const int n = n_, m = 2 * n - 1;
-  u.assign(zp.size(), 0.0);
-  v.assign(zp.size(), 0.0);
-  for (int sj = 0; sj < n; ++sj)
-    for (int si = 0; si < n; ++si) {
-      const double z = zp[index(si, sj)];
-      if (z == 0.0) continue;
-      for (int tj = 0; tj < n; ++tj) {
-        const double* ku = &ku_[(tj - sj + n - 1) * m + (n - 1 - si)];
-        const double* kv = &kv_[(tj - sj + n - 1) * m + (n - 1 - si)];
-        double* ur = &u[index(0, tj)];
-        double* vr = &v[index(0, tj)];
-        for (int ti = 0; ti < n; ++ti) {
-          ur[ti] += z * ku[ti];
-          vr[ti] += z * kv[ti];
-        }
-      }
-    }
+  conv_->apply(zp, 0, u);
+  conv_->apply(zp, 1, v);
 }
 
 double vorticity_grid::vorticity_stream(const std::vector<double>& zp, vec2 p) const {
@@ -164,18 +235,7 @@ double vorticity_grid::vorticity_stream(const std::vector<double>& zp, vec2 p) c
 }
 
 void vorticity_grid::vorticity_stream_at_nodes(const std::vector<double>& zp, std::vector<double>& psi) const {
-  const int n = n_, m = 2 * n - 1;
-  psi.assign(zp.size(), 0.0);
-  for (int sj = 0; sj < n; ++sj)
-    for (int si = 0; si < n; ++si) {
-      const double z = zp[index(si, sj)];
-      if (z == 0.0) continue;
-      for (int tj = 0; tj < n; ++tj) {
-        const double* kp = &kp_[(tj - sj + n - 1) * m + (n - 1 - si)];
-        double* pr = &psi[index(0, tj)];
-        for (int ti = 0; ti < n; ++ti) pr[ti] += z * kp[ti];
-      }
-    }
+  conv_->apply(zp, 2, psi);
 }
 
 std::vector<double> vorticity_grid::transport(const std::vector<double>& psi) const {

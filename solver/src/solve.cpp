@@ -272,7 +272,7 @@ solve_result solve(const solve_case& c, const solve_control& control) {
   std::vector<double> psi_fixed(g2, 0.0);  // onset + sources: the same every iteration
   if (grid) {
     if (precompute) {
-      gi = point_influence(g, grid->nodes());
+      if (c.want_field) gi = point_influence(g, grid->nodes());
       si = point_stream_influence(g, grid->nodes());
     }
     for (std::size_t k = 0; k < g2; ++k) {
@@ -288,16 +288,31 @@ solve_result solve(const solve_case& c, const solve_control& control) {
   }
   auto grid_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, std::vector<double>& out) {
     grid->vorticity_stream_at_nodes(zp, out);
+    Eigen::VectorXd pv;
+    if (si) pv = si->Pv * gamma;
     for (std::size_t k = 0; k < g2; ++k) {
-      double pv = 0.0;
+      double v = 0.0;
       if (si) {
-        pv = si->Pv.row(k).dot(gamma);
+        v = pv[static_cast<Eigen::Index>(k)];
       } else {
-        for (int j = 0; j < n; ++j) pv += gamma[j] * unit_stream(g, j, grid->nodes()[k], interior).vortex;
+        for (int j = 0; j < n; ++j) v += gamma[j] * unit_stream(g, j, grid->nodes()[k], interior).vortex;
       }
-      out[k] += psi_fixed[k] + pv;
+      out[k] += psi_fixed[k] + v;
     }
   };
+  // Velocity of unit cell vorticity at the control points (the area integral
+  // of eq. 3.44 and its tangential form), precomputed when it fits.
+  Eigen::MatrixXd cell_u, cell_v;
+  if (rotational && g2 * n <= 4'000'000) {
+    cell_u.resize(n, static_cast<Eigen::Index>(g2));
+    cell_v.resize(n, static_cast<Eigen::Index>(g2));
+    for (std::size_t k = 0; k < g2; ++k)
+      for (int i = 0; i < n; ++i) {
+        const vec2 w = grid->blocked()[k] ? vec2{0.0, 0.0} : grid->unit_cell_velocity(k, g.control[i]);
+        cell_u(i, static_cast<Eigen::Index>(k)) = w.x;
+        cell_v(i, static_cast<Eigen::Index>(k)) = w.y;
+      }
+  }
 
   std::vector<double> u, v, psi, zeta_prime(g2, 0.0), zeta_used(g2, 0.0), zeta_next(g2, 0.0);
   auto grid_velocity = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp) {
@@ -338,7 +353,13 @@ solve_result solve(const solve_case& c, const solve_control& control) {
     extra.clear();
     if (rotational && k > 1) {
       extra.resize(n);
-      for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
+      if (cell_u.size() > 0) {
+        const Eigen::Map<const Eigen::VectorXd> z(zeta_used.data(), static_cast<Eigen::Index>(g2));
+        const Eigen::VectorXd eu = cell_u * z, ev = cell_v * z;
+        for (int i = 0; i < n; ++i) extra[i] = {eu[i], ev[i]};
+      } else {
+        for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
+      }
     }
     gamma = sys->solve_vortices(v0, sigma, extra);
     r.iterations = k;

@@ -9,8 +9,9 @@
 //  - zeta' is piecewise constant on the h x h cell around each node; a cell's
 //    velocity is its exact closed form within three cells of the target and a
 //    point vortex of strength zeta' h^2 beyond (relative error < 1e-3 there).
-//    Grid-to-grid velocities use a translation-invariant table of the exact
-//    cell kernel, so one iteration costs O(G^2 * nnz) multiply-adds.
+//    Grid-to-grid sums use a translation-invariant table of the exact cell
+//    kernel, applied as a linear convolution by FFT (zero-padded to 2G - 1,
+//    Eigen's kissfft): O(G^2 log G) per field instead of O(G^4).
 //  - psi is evaluated in closed form (onset, panels, cells), not by the seed's
 //    line integrals (eq. 4.1) of interpolated velocities: grid lines that pass
 //    next to the stagnation point make those integrals wrong by O(1) there,
@@ -21,12 +22,30 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <complex>
+#include <memory>
 #include <vector>
 
 #include "shearfoil/solver/geometry.hpp"
 #include "shearfoil/solver/onset.hpp"
 
 namespace shearfoil::solver {
+
+// Linear 2-D convolution of n x n fields with fixed (2n-1) x (2n-1) kernels
+// by FFT: out(t) = sum_s f(s) K(t - s).
+class grid_convolver {
+ public:
+  grid_convolver(int n, const std::vector<std::vector<double>>& kernels);  // each (2n-1)^2, index (dj+n-1)(2n-1)+(di+n-1)
+  ~grid_convolver();
+  grid_convolver(const grid_convolver&) = delete;
+  grid_convolver& operator=(const grid_convolver&) = delete;
+  // Convolves f (n*n, row-major j*n+i) with kernel k.
+  void apply(const std::vector<double>& f, int k, std::vector<double>& out) const;
+
+ private:
+  struct impl;
+  std::unique_ptr<impl> p_;
+};
 
 class vorticity_grid {
  public:
@@ -42,6 +61,8 @@ class vorticity_grid {
   const std::vector<double>& onset_v() const { return v0_; }
   const std::vector<double>& onset_vorticity() const { return zeta0_; }
 
+  // Velocity at p of the cell around node k with unit vorticity.
+  vec2 unit_cell_velocity(std::size_t k, vec2 p) const;
   // Velocity at arbitrary points induced by the cell vorticity zeta_prime.
   vec2 vorticity_velocity(const std::vector<double>& zeta_prime, vec2 p) const;
   // Same at every grid node (table convolution).
@@ -65,7 +86,7 @@ class vorticity_grid {
   std::vector<unsigned char> blocked_;
   onset_field onset_;
   std::vector<double> u0_, v0_, zeta0_, psi0_;
-  std::vector<double> ku_, kv_, kp_;  // (2n-1)^2 tables of unit-cell velocity and psi
+  std::shared_ptr<grid_convolver> conv_;  // kernels: 0 = u, 1 = v, 2 = psi of a unit cell
 };
 
 // Fourth-order first derivative of equally spaced samples f at index i (eq.

@@ -1,0 +1,8 @@
+# Benchmarks (Google Benchmark). Not part of ctest: speed is measured here,
+# never asserted by timed tests. Run: build/tests/bench/solver_bench
+find_package(benchmark REQUIRED)
+add_executable(solver_bench solver_bench.cpp)
+target_link_libraries(solver_bench PRIVATE shearfoil_solver benchmark::benchmark)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/load/CMakeLists.txt" AND NOT SHEARFOIL_SOLVER_ONLY)
+  add_subdirectory(load)
+endif()

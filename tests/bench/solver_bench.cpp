@@ -1,0 +1,55 @@
+// Solver benchmarks: the speed targets and scaling.
+//   BM_UniformFullSolve/100      uniform flow, 100 panels, whole solve()   (target <= 1 ms)
+//   BM_AppendixE                 Gaussian jet of Appendix E, 41 x 41, to convergence (target <= 50 ms)
+//   BM_UniformPanels/N           N = 50 .. 800
+//   BM_JetGrid/G                 G = 21 .. 161 (100 panels)
+//   BM_JetPanels/N               N = 50 .. 800 (41 x 41)
+#include <benchmark/benchmark.h>
+
+#include "shearfoil/solver.hpp"
+
+using namespace shearfoil::solver;
+
+namespace {
+solve_case uniform_case(int n) {
+  solve_case c;
+  c.shape = naca4{0.02, 0.4, 0.12};
+  c.alpha_deg = 4.0;
+  c.panels.lower = c.panels.upper = n / 2;
+  return c;
+}
+solve_case jet_case(int n, int g) {
+  solve_case c;
+  c.shape = joukowski{{-0.05, 0.05}, 0.5};
+  c.onset = gaussian_jet{3.5, 2.765, 1.0};
+  c.panels.lower = c.panels.upper = n / 2;
+  c.grid_domain.grid = g;
+  return c;
+}
+void run(benchmark::State& state, const solve_case& c) {
+  int iterations = 0;
+  for (auto _ : state) {
+    solve_result r = solve(c);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.cl);
+  }
+  state.counters["iterations"] = iterations;
+}
+}  // namespace
+
+static void BM_UniformFullSolve(benchmark::State& state) { run(state, uniform_case(static_cast<int>(state.range(0)))); }
+BENCHMARK(BM_UniformFullSolve)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+static void BM_AppendixE(benchmark::State& state) { run(state, jet_case(100, 41)); }
+BENCHMARK(BM_AppendixE)->Unit(benchmark::kMillisecond);
+
+static void BM_UniformPanels(benchmark::State& state) { run(state, uniform_case(static_cast<int>(state.range(0)))); }
+BENCHMARK(BM_UniformPanels)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Unit(benchmark::kMillisecond);
+
+static void BM_JetGrid(benchmark::State& state) { run(state, jet_case(100, static_cast<int>(state.range(0)))); }
+BENCHMARK(BM_JetGrid)->Arg(21)->Arg(41)->Arg(81)->Arg(161)->Unit(benchmark::kMillisecond);
+
+static void BM_JetPanels(benchmark::State& state) { run(state, jet_case(static_cast<int>(state.range(0)), 41)); }
+BENCHMARK(BM_JetPanels)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
