@@ -15,6 +15,7 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,9 +42,15 @@ class file_lock {
   int fd_ = -1;
 };
 
+// Test seams of a whole service (none are reachable from the command line).
+struct service_hooks {
+  // Replaces solver::solve in the workers (see worker_options::solve).
+  std::function<solver::solve_result(const solver::solve_case&, const solver::solve_control&)> solve;
+};
+
 class service_app {
  public:
-  explicit service_app(service_config config);
+  explicit service_app(service_config config, service_hooks hooks = {});
   ~service_app();  // shuts down if still running
   service_app(const service_app&) = delete;
   service_app& operator=(const service_app&) = delete;
@@ -64,6 +71,7 @@ class service_app {
 
  private:
   service_config config_;
+  service_hooks hooks_;
   // Declaration order is destruction order in reverse: the lock must outlive
   // the store (closing another descriptor of the database file while SQLite
   // holds POSIX locks on it would drop those locks).

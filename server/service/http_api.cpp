@@ -869,7 +869,39 @@ void install_api(httplib::Server& server, api_context ctx) {
     return httplib::Server::HandlerResponse::Handled;
   });
   server.Get(".*", route_all);
-  server.Post(".*", route_all);
+  // POST bodies are read here rather than by httplib, which would parse an
+  // application/x-www-form-urlencoded body (what `curl -d` sends) as form
+  // fields and refuse it above 8 KiB with 413: a case is JSON whatever the
+  // client calls it. The --max-body limit still applies.
+  const std::size_t post_limit = ctx.config.max_body;
+  server.Post(".*", [handler, post_limit](const Request& req, Response& res, const httplib::ContentReader& reader) {
+    if (req.is_multipart_form_data()) {
+      res.set_header("Connection", "close");  // the body is left unread
+      write_problem(res, {415, "unsupported-media-type", "Unsupported Media Type",
+                          "send the case as application/json, not as multipart/form-data"});
+      return;
+    }
+    Request full = req;
+    bool too_large = false;
+    const bool complete = reader([&](const char* data, std::size_t n) {
+      if (full.body.size() + n > post_limit) {
+        too_large = true;
+        return false;
+      }
+      full.body.append(data, n);
+      return true;
+    });
+    if (!complete || too_large) {
+      res.set_header("Connection", "close");
+      const bool over = too_large || res.status == 413;
+      write_problem(res, {over ? 413 : 400, over ? "body-too-large" : "bad-request",
+                          over ? "Content Too Large" : "Bad Request",
+                          over ? "the request body is larger than " + std::to_string(post_limit) + " bytes"
+                               : std::string("the request body could not be read")});
+      return;
+    }
+    handler->handle(full, res);
+  });
   server.Put(".*", route_all);
   server.Patch(".*", route_all);
   server.Delete(".*", route_all);

@@ -3,6 +3,7 @@
 #include "service/service.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -62,7 +63,8 @@ file_lock::~file_lock() {
 
 // ------------------------------------------------------------------ service_app
 
-service_app::service_app(service_config config) : config_(std::move(config)) {}
+service_app::service_app(service_config config, service_hooks hooks)
+    : config_(std::move(config)), hooks_(std::move(hooks)) {}
 
 service_app::~service_app() {
   try {
@@ -88,6 +90,7 @@ int service_app::start() {
   wo.progress_interval_ms = static_cast<std::int64_t>(config_.progress_interval_seconds * 1000);
   wo.max_attempts = config_.max_attempts;
   wo.owner_prefix = process_identity();
+  wo.solve = hooks_.solve;
   workers_ = std::make_unique<worker_pool>(*store_, metrics_, wo);
   workers_->on_finished([this](std::int64_t id) { waiters_.notify(id); });
   workers_->start();
@@ -158,6 +161,16 @@ int run_service(int argc, char** argv) {
   }
   for (auto& w : parsed.warnings) log_event(spdlog::level::warn, w, {});
   const service_config cfg = *parsed.config;
+
+  // glibc's malloc returns freed memory at the top of each thread arena to the
+  // kernel once it exceeds 128 KiB, so every solve (a few hundred KiB of
+  // matrices) faulted its pages in again: with two workers that cost more than
+  // the solve itself (1000 uniform 100-panel jobs: 3.5 s -> 1.0 s). Keep up to
+  // 32 MiB per arena, serve blocks below 16 MiB from the heap, and use few
+  // arenas (the HTTP threads allocate little).
+  mallopt(M_TRIM_THRESHOLD, 32 << 20);
+  mallopt(M_MMAP_THRESHOLD, 16 << 20);
+  mallopt(M_ARENA_MAX, 4);
 
   // Signals are taken synchronously by this thread; every thread started
   // from here on inherits the blocked mask.

@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <set>
 
@@ -218,13 +219,34 @@ TEST(Api, CpAsJsonCsvAndSvg) {
   EXPECT_EQ(doc.elements.at(0).name, "svg");
 }
 
+// A solve that iterates every 5 ms until canceled, reporting progress: the
+// real solver's long cases spend most of their time in set-up, before the
+// first iteration, which makes "cancel at the next iteration" slow to observe.
+solver::solve_result iterate_until_canceled(const solver::solve_case&, const solver::solve_control& c) {
+  for (int i = 1; i < 20000; ++i) {
+    if (c.cancel && c.cancel->load()) {
+      solver::solve_result r;
+      r.status = solver::solve_status::canceled;
+      return r;
+    }
+    if (c.progress) c.progress(i, 1.0 / i);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return {};
+}
+
 TEST(Api, ProgressRetryAfterAndCancelOfARunningJob) {
-  test_server s([](service_config& c) { c.workers = 1; c.progress_interval_seconds = 0.05; });
+  std::atomic<bool> fake{true};
+  service_hooks hooks;
+  hooks.solve = [&](const solver::solve_case& k, const solver::solve_control& c) {
+    return fake ? iterate_until_canceled(k, c) : solver::solve(k, c);
+  };
+  test_server s([](service_config& c) { c.workers = 1; c.progress_interval_seconds = 0.02; }, nullptr, hooks);
   auto c = s.client();
-  const std::string id = submit(c, slow_case());
+  const std::string id = submit(c, uniform_case());
   json job;
   bool saw_progress = false;
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (std::chrono::steady_clock::now() < give_up) {
     auto r = c.Get(("/v1/jobs/" + id).c_str());
     ASSERT_TRUE(r);
@@ -232,15 +254,16 @@ TEST(Api, ProgressRetryAfterAndCancelOfARunningJob) {
     if (job["status"] == "running" || job["status"] == "queued") {
       EXPECT_EQ(r->get_header_value("Retry-After"), "1");
     }
-    if (job.contains("progress")) {
+    if (job.contains("progress") && job["progress"]["iteration"].get<int>() >= 3) {
       saw_progress = true;
-      EXPECT_GE(job["progress"]["iteration"].get<int>(), 1);
       EXPECT_TRUE(job["progress"]["residual"].is_number());
+      EXPECT_EQ(job["progress"]["max_iterations"], 100);
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_TRUE(saw_progress) << job.dump();
+  EXPECT_EQ(job["status"], "running");
   auto notready = c.Get(("/v1/jobs/" + id + "/result").c_str());
   expect_problem(notready, 409, "result while running");
   EXPECT_EQ(body_json(notready)["job_status"], "running");
@@ -254,13 +277,43 @@ TEST(Api, ProgressRetryAfterAndCancelOfARunningJob) {
   EXPECT_EQ(body_json(cancel)["cancel_requested"], true);
   auto done = wait_terminal(c, id, std::chrono::seconds(20));
   EXPECT_EQ(done["status"], "canceled");
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));  // at its next iteration
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));  // at its next iteration
   auto gone = c.Get(("/v1/jobs/" + id + "/result").c_str());
   expect_problem(gone, 409, "result of canceled");
   EXPECT_EQ(body_json(gone)["job_status"], "canceled");
-  // The worker is free for the next job.
+  // The worker is free for the next job (the real solver this time).
+  fake = false;
   const std::string next = submit(c, uniform_case());
   EXPECT_EQ(wait_terminal(c, next)["status"], "succeeded");
+}
+
+TEST(Api, ARotationalCaseIsRunningWithRetryAfterThenSucceeds) {
+  test_server s([](service_config& c) { c.workers = 1; c.progress_interval_seconds = 0.02; });
+  auto c = s.client();
+  json the_case = gaussian_case(101);  // seconds of set-up before the iteration
+  const std::string id = submit(c, the_case);
+  bool saw_running = false;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  json job;
+  while (std::chrono::steady_clock::now() < give_up) {
+    auto r = c.Get(("/v1/jobs/" + id).c_str());
+    ASSERT_TRUE(r);
+    job = json::parse(r->body);
+    if (job["status"] == "running") {
+      saw_running = true;
+      EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+      EXPECT_TRUE(job["started_at"].is_string());
+    }
+    if (job["status"] != "queued" && job["status"] != "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // A solver fast enough to finish between two polls would not be wrong.
+  if (!saw_running) std::printf("note: the rotational case finished between two polls\n");
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_GT(job["summary"]["iterations"].get<int>(), 1);
+  auto result = json::parse(c.Get(("/v1/jobs/" + id + "/result").c_str())->body);
+  EXPECT_EQ(result["iterations"], job["summary"]["iterations"]);
+  EXPECT_FALSE(result["residual_history"].empty());
 }
 
 TEST(Api, QueuedJobsCancelAtOnceAndFinishedJobsCanBeDeleted) {
@@ -374,6 +427,26 @@ TEST(Api, BadInputAnswersProblemJsonAndCreatesNoJob) {
   EXPECT_EQ(s.store().counts()[job_status::queued], 0);
   auto list = c.Get("/v1/jobs");
   EXPECT_EQ(body_json(list)["jobs"].size(), 0u);
+}
+
+TEST(Api, ACaseIsJsonWhateverTheClientCallsIt) {
+  test_server s([](service_config& c) { c.workers = 0; });
+  auto c = s.client();
+  // `curl -d` sends application/x-www-form-urlencoded; a 20 kB batch must not
+  // meet httplib's 8 KiB form limit.
+  json batch = json::array();
+  for (int i = 0; i < 150; ++i) batch.push_back(uniform_case(0.01 * i));
+  ASSERT_GT(batch.dump().size(), 16000u);
+  auto r = c.Post("/v1/jobs:batch", batch.dump(), "application/x-www-form-urlencoded");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 202) << r->body;
+  r = c.Post("/v1/jobs", uniform_case().dump(), "text/plain");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 202) << r->body;
+  httplib::MultipartFormDataItems items = {{"case", uniform_case().dump(), "case.json", "application/json"}};
+  expect_problem(c.Post("/v1/jobs", items), 415, "multipart");
+  EXPECT_EQ(c.Get("/healthz")->status, 200);  // the connection state survived
+  EXPECT_EQ(s.store().counts()[job_status::queued], 151);
 }
 
 TEST(Api, UnknownJobsPathsAndMethods) {

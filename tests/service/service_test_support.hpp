@@ -91,7 +91,8 @@ inline json slow_case() {
 // with its database in a temporary directory; shut down when destroyed.
 class test_server {
  public:
-  explicit test_server(const std::function<void(service_config&)>& adjust = {}, const temp_dir* shared = nullptr) {
+  explicit test_server(const std::function<void(service_config&)>& adjust = {}, const temp_dir* shared = nullptr,
+                       service_hooks hooks = {}) {
     quiet_logs();
     if (!shared) {
       own_ = std::make_unique<temp_dir>();
@@ -103,7 +104,7 @@ class test_server {
     config_.grace_seconds = 5;
     config_.http_threads = 16;
     if (adjust) adjust(config_);
-    app_ = std::make_unique<service_app>(config_);
+    app_ = std::make_unique<service_app>(config_, std::move(hooks));
     port_ = app_->start();
   }
   ~test_server() { stop(); }
