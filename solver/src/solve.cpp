@@ -404,6 +404,7 @@ solve_result solve(const solve_case& c, const solve_control& control) {
       find_upstream(g, vs, onset, c.grid_domain, [&](vec2 p) { return onset.stream_function(p); });
   r.u_upstream = up.speed;
   r.y_upstream = up.y;
+  r.x_upstream = up.x;
   r.reference_is_stagnation = c.cp_reference.stagnation_streamline;
   r.reference_speed = c.cp_reference.stagnation_streamline ? up.speed : c.cp_reference.speed;
 

@@ -171,9 +171,14 @@ struct solve_result {
 
   bool reference_is_stagnation = true;
   double reference_speed = 0.0;  // speed used for Cp
-  double u_upstream = 0.0;       // U(y_inf): far-upstream speed on the
-                                 // stagnation streamline, at the inflow boundary
-  double y_upstream = 0.0;       // y_inf
+  double u_upstream = 0.0;       // U(y_inf): the onset speed where the
+                                 // stagnation streamline, traced back through the
+                                 // onset flow, enters the square (inflow boundary)
+  double y_upstream = 0.0;       // y_inf: that point's height (for alpha != 0 it
+                                 // lies x tan(alpha) below the leading edge, since
+                                 // the onset is rotated about the leading edge)
+  double x_upstream = 0.0;       // that point's x (the left edge, or on the top
+                                 // or bottom edge when a draft carries it there)
 
   // Per panel, in solver order (trailing edge -> lower -> leading edge ->
   // upper -> trailing edge). x, y are control points; nodes has N + 1 points.
