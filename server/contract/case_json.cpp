@@ -1140,6 +1140,7 @@ parsed_case parse_case(const json& submitted) {
   const json& it = normalized.at("iteration");
   c.iterate.max = it.at("max").get<int>();
   c.iterate.tolerance = it.at("tolerance").get<double>();
+  c.iterate.relaxation = it.at("relaxation").get<double>();
   const json& ref = normalized.at("reference");
   c.cp_reference.stagnation_streamline = ref.is_string();
   if (ref.is_object()) c.cp_reference.speed = ref.at("speed").get<double>();

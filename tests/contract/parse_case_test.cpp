@@ -65,6 +65,7 @@ TEST(ParseCase, DefaultsMatchTheSolverTypes) {
   EXPECT_DOUBLE_EQ(c.grid_domain.center.y, d.grid_domain.center.y);
   EXPECT_EQ(c.iterate.max, d.iterate.max);
   EXPECT_DOUBLE_EQ(c.iterate.tolerance, d.iterate.tolerance);
+  EXPECT_DOUBLE_EQ(c.iterate.relaxation, d.iterate.relaxation);
   EXPECT_EQ(c.cp_reference.stagnation_streamline, d.cp_reference.stagnation_streamline);
   EXPECT_EQ(c.want_field, d.want_field);
 
@@ -77,7 +78,7 @@ TEST(ParseCase, DefaultsMatchTheSolverTypes) {
   EXPECT_EQ(n["onset"], json::parse(R"({"type": "uniform", "speed": 1})"));
   EXPECT_EQ(n["airfoil"], json::parse(R"({"type": "naca4", "code": "0012", "trailing_edge": "standard_closed"})"));
   EXPECT_EQ(n["domain"], json::parse(R"({"size": 10, "grid": 41, "center": [0, 0]})"));
-  EXPECT_EQ(n["iteration"], json::parse(R"({"max": 100, "tolerance": 0.0001})"));
+  EXPECT_EQ(n["iteration"], json::parse(R"({"max": 100, "tolerance": 0.0001, "relaxation": 0.7})"));
   EXPECT_EQ(n["reference"], "stagnation_streamline");
   EXPECT_EQ(n["output"], json::parse(R"({"field": false})"));
   EXPECT_FALSE(n.contains("draft"));
@@ -314,6 +315,8 @@ TEST(ParseCaseBadInput, GridTooLarge) {
   expect_one_error(errors_with({{"domain", {{"size", 1000}}}}), "/domain/size", "between 2 and 100");
   expect_one_error(errors_with({{"iteration", {{"max", 1000000}}}}), "/iteration/max", "between 1 and 1000");
   expect_one_error(errors_with({{"iteration", {{"tolerance", 0}}}}), "/iteration/tolerance", "> 0 and ≤ 1");
+  expect_one_error(errors_with({{"iteration", {{"relaxation", 0}}}}), "/iteration/relaxation", "> 0 and ≤ 1");
+  expect_one_error(errors_with({{"iteration", {{"relaxation", 1.5}}}}), "/iteration/relaxation", "> 0 and ≤ 1");
 }
 
 // The grid square must hold the airfoil with a quarter-chord margin (as
