@@ -222,38 +222,111 @@ std::string validate(const solve_case& c) {
   return {};
 }
 
-solve_result solve(const solve_case& c, const solve_control& control) {
-  solve_result r;
-  if (std::string e = validate(c); !e.empty()) {
-    r.status = solve_status::bad_input;
-    r.message = e;
-    r.converged = false;
-    return r;
-  }
+struct prepared_airfoil::impl {
   airfoil_nodes shape;
   panel_geometry g;
+  std::optional<panel_system> sys;  // refers to g: impl never moves (held by unique_ptr)
+};
+
+prepared_airfoil::prepared_airfoil() : p_(std::make_unique<impl>()) {}
+prepared_airfoil::~prepared_airfoil() = default;
+prepared_airfoil::prepared_airfoil(prepared_airfoil&&) noexcept = default;
+prepared_airfoil& prepared_airfoil::operator=(prepared_airfoil&&) noexcept = default;
+
+prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string& message) {
+  prepared_airfoil pa;
+  status = solve_status::ok;
+  if (std::string e = validate(c); !e.empty()) {
+    status = solve_status::bad_input;
+    message = e;
+    return pa;
+  }
   try {
-    shape = make_airfoil(c.shape, c.panels.lower, c.panels.upper);
-    g = make_panels(shape, c.panels.control_point);
+    pa.p_->shape = make_airfoil(c.shape, c.panels.lower, c.panels.upper);
+    pa.p_->g = make_panels(pa.p_->shape, c.panels.control_point);
   } catch (const std::invalid_argument& ex) {
-    r.status = solve_status::bad_geometry;
-    r.message = ex.what();
+    status = solve_status::bad_geometry;
+    message = ex.what();
+    return pa;
+  }
+  try {
+    pa.p_->sys.emplace(pa.p_->g, pa.p_->shape.zero_lift_angle);
+  } catch (const std::runtime_error& ex) {
+    status = solve_status::singular;
+    message = ex.what();
+    return pa;
+  }
+  pa.ready_ = true;
+  return pa;
+}
+
+solve_result solve(const solve_case& c, const solve_control& control) {
+  solve_status st;
+  std::string msg;
+  const prepared_airfoil pa = prepare(c, st, msg);
+  if (st != solve_status::ok) {
+    solve_result r;
+    r.status = st;
+    r.message = msg;
     r.converged = false;
     return r;
   }
+  return solve(pa, c, control);
+}
+
+std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<double>& alphas_deg,
+                                      const solve_control& control) {
+  std::vector<solve_result> out;
+  solve_status st;
+  std::string msg;
+  const prepared_airfoil pa = prepare(c, st, msg);
+  for (double a : alphas_deg) {
+    if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+      solve_result r;
+      r.status = solve_status::canceled;
+      r.message = "canceled";
+      r.converged = false;
+      out.push_back(std::move(r));
+      continue;
+    }
+    solve_case ca = c;
+    ca.alpha_deg = a;
+    if (st != solve_status::ok) {
+      solve_result r;
+      r.status = st;
+      r.message = msg;
+      r.converged = false;
+      out.push_back(std::move(r));
+      continue;
+    }
+    if (std::string e = validate(ca); !e.empty()) {
+      solve_result r;
+      r.status = solve_status::bad_input;
+      r.message = e;
+      r.converged = false;
+      out.push_back(std::move(r));
+      continue;
+    }
+    out.push_back(solve(pa, ca, {nullptr, control.cancel}));
+    if (control.progress) control.progress(static_cast<int>(out.size()), 0.0);
+  }
+  return out;
+}
+
+solve_result solve(const prepared_airfoil& pa, const solve_case& c, const solve_control& control) {
+  solve_result r;
+  if (!pa.ready()) {
+    r.status = solve_status::bad_input;
+    r.message = "prepared airfoil is not usable";
+    r.converged = false;
+    return r;
+  }
+  const airfoil_nodes& shape = pa.p_->shape;
+  const panel_geometry& g = pa.p_->g;
+  const panel_system* sys = &*pa.p_->sys;
   const int n = g.size();
   const double alpha = c.alpha_deg * pi / 180.0;
   const onset_field onset(c.onset, c.vertical_draft, alpha, c.grid_domain.size);
-
-  std::optional<panel_system> sys;
-  try {
-    sys.emplace(g, shape.zero_lift_angle);
-  } catch (const std::runtime_error& ex) {
-    r.status = solve_status::singular;
-    r.message = ex.what();
-    r.converged = false;
-    return r;
-  }
 
   std::vector<vec2> v0(n);
   for (int i = 0; i < n; ++i) v0[i] = onset.velocity(g.control[i]);

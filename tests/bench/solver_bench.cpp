@@ -4,6 +4,7 @@
 //   BM_UniformPanels/N           N = 50 .. 800
 //   BM_JetGrid/G                 G = 21 .. 161 (100 panels)
 //   BM_JetPanels/N               N = 50 .. 800 (41 x 41)
+//   BM_Polar100                  100 angles, uniform flow, 100 panels (issue 4 target <= 20 ms)
 #include <benchmark/benchmark.h>
 
 #include "shearfoil/solver.hpp"
@@ -51,5 +52,17 @@ BENCHMARK(BM_JetGrid)->Arg(21)->Arg(41)->Arg(81)->Arg(161)->Unit(benchmark::kMil
 
 static void BM_JetPanels(benchmark::State& state) { run(state, jet_case(static_cast<int>(state.range(0)), 41)); }
 BENCHMARK(BM_JetPanels)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Unit(benchmark::kMillisecond);
+
+// A 100-angle uniform-flow polar at 100 panels (one factorisation).
+static void BM_Polar100(benchmark::State& state) {
+  solve_case c = uniform_case(100);
+  std::vector<double> alphas;
+  for (int k = 0; k < 100; ++k) alphas.push_back(-10.0 + 0.2 * k);
+  for (auto _ : state) {
+    auto r = solve_polar(c, alphas);
+    benchmark::DoNotOptimize(r.back().cl);
+  }
+}
+BENCHMARK(BM_Polar100)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -200,3 +200,31 @@ TEST(Properties, ValidationNamesTheField) {
   EXPECT_EQ(validate(c).rfind("panels", 0), 0u);
   EXPECT_EQ(solve(c).status, solve_status::bad_input);
 }
+
+TEST(Polar, PointsEqualSingleSolvesAndTheSlopeMatchesTheExactJoukowski) {
+  solve_case c;
+  c.shape = joukowski{{-0.092376, 0.0}, 1.092376};
+  const std::vector<double> alphas{-4, -2, 0, 2, 4, 6};
+  const auto polar = solve_polar(c, alphas);
+  ASSERT_EQ(polar.size(), alphas.size());
+  for (std::size_t k = 0; k < alphas.size(); ++k) {
+    solve_case one = c;
+    one.alpha_deg = alphas[k];
+    const solve_result r = solve(one);
+    EXPECT_EQ(polar[k].cl, r.cl);
+    EXPECT_EQ(polar[k].cp, r.cp);
+  }
+  // Exact: Cl = 8 pi (a/L) sin(alpha + beta); slope at small alpha 8 pi a / L.
+  const double a = 1.092376, L = 4.028810503;
+  const double slope = (polar[3].cl - polar[2].cl) / (2 * deg);
+  EXPECT_NEAR(slope / (8 * std::numbers::pi * a / L * std::cos(1 * deg)), 1.0, 0.01);
+  // A rotational onset goes through the same path.
+  solve_case j;
+  j.shape = joukowski{{-0.05, 0.05}, 0.5};
+  j.onset = gaussian_jet{1.0, 0.5, 1.0};
+  j.grid_domain.grid = 21;
+  const auto pj = solve_polar(j, {0.0, 3.0});
+  solve_case j3 = j;
+  j3.alpha_deg = 3.0;
+  EXPECT_EQ(pj[1].cl, solve(j3).cl);
+}

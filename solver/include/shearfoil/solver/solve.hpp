@@ -8,6 +8,9 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "shearfoil/solver/case.hpp"
 
@@ -26,5 +29,38 @@ struct solve_control {
 std::string validate(const solve_case& c);
 
 solve_result solve(const solve_case& c, const solve_control& control = {});
+
+// The parts of a solve that depend only on the airfoil, its paneling and the
+// control point: geometry, influence matrices and their LU factors. One
+// prepared airfoil serves any onset, angle, domain and reference (a polar, a
+// flight through a wind field) without refactorising.
+class prepared_airfoil {
+ public:
+  prepared_airfoil();
+  ~prepared_airfoil();
+  prepared_airfoil(prepared_airfoil&&) noexcept;
+  prepared_airfoil& operator=(prepared_airfoil&&) noexcept;
+  bool ready() const { return ready_; }
+
+ private:
+  struct impl;
+  std::unique_ptr<impl> p_;
+  bool ready_ = false;
+  friend prepared_airfoil prepare(const solve_case&, solve_status&, std::string&);
+  friend solve_result solve(const prepared_airfoil&, const solve_case&, const solve_control&);
+};
+
+// Prepares the airfoil of `c` (its shape, panels and control point); status is
+// ok, bad_input, bad_geometry or singular, with a message.
+prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string& message);
+
+// Solves `c` with an airfoil prepared from a case with the same shape, panels
+// and control point (the caller's responsibility).
+solve_result solve(const prepared_airfoil& airfoil, const solve_case& c, const solve_control& control = {});
+
+// An angle-of-attack polar: one factorisation, one result per angle (each as
+// solve() would give it). Progress reports (angles done, 0).
+std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<double>& alphas_deg,
+                                      const solve_control& control = {});
 
 }  // namespace shearfoil::solver
