@@ -1166,6 +1166,7 @@ json result_to_json(const solver::solve_result& r, const json& normalized_case) 
   j["reference"] = {{"kind", r.reference_is_stagnation ? "stagnation_streamline" : "fixed"},
                     {"speed", number_or_null(r.reference_speed)},
                     {"u_upstream", number_or_null(r.u_upstream)},
+                    {"x_upstream", number_or_null(r.x_upstream)},
                     {"y_upstream", number_or_null(r.y_upstream)}};
   auto surface = [](const solver::surface_cp& sc) {
     return json{{"x", numbers(sc.x)}, {"y", numbers(sc.y)}, {"cp", numbers(sc.cp)}};

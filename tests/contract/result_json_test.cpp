@@ -28,6 +28,7 @@ solver::solve_result sample_result() {
   r.residual_history = {1e-2, 1e-3, 5e-5};
   r.reference_speed = r.u_upstream = 13.17;
   r.y_upstream = -0.02;
+  r.x_upstream = -5;
   r.nodes = {{1, 0}, {0.5, -0.05}, {0, 0}, {0.5, 0.05}, {1, 0}};
   r.x = {0.8, 0.2, 0.2, 0.8};
   r.y = {-0.03, -0.03, 0.03, 0.03};
@@ -70,6 +71,7 @@ TEST(ResultJson, ValidatesAgainstTheResultSchema) {
   EXPECT_EQ(j["cl"], 0.25);
   EXPECT_EQ(j["reference"]["kind"], "stagnation_streamline");
   EXPECT_EQ(j["reference"]["u_upstream"], 13.17);
+  EXPECT_EQ(j["reference"]["x_upstream"], -5);
   EXPECT_EQ(j["panels"]["nodes_x"].size(), 5u);
   EXPECT_EQ(j["panels"]["lower_count"], 2);
   EXPECT_EQ(j["field"]["n"], 3);
