@@ -518,6 +518,8 @@ class api {
     std::optional<idempotency> idem;
     if (key) idem = idempotency{*key, digest};
     auto out = c_.store.submit(std::span<const new_job>(&job, 1), idem);
+    if (out.outcome == submit_outcome::created && c_.workers)
+      c_.workers->remember(out.ids.at(0), std::move(parsed), job.case_json.size());
     respond_submitted(res, out, false);
   }
 
@@ -539,13 +541,17 @@ class api {
       return;
     }
     std::vector<new_job> jobs;
+    std::vector<parsed_case> parsed_all;
     jobs.reserve(doc->size());
     for (std::size_t i = 0; i < doc->size(); ++i) {
       const std::string prefix = "/" + std::to_string(i);
       parsed_case parsed = parse_case((*doc)[i]);
       for (auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.message});
       if (parsed.errors.empty() && !parsed.value) errors.push_back({prefix, "invalid case"});
-      if (errors.empty()) jobs.push_back(job_of(parsed.normalized));
+      if (errors.empty()) {
+        jobs.push_back(job_of(parsed.normalized));
+        parsed_all.push_back(std::move(parsed));
+      }
     }
     if (!errors.empty()) {
       validation_problem(res, errors, "the batch");
@@ -554,6 +560,9 @@ class api {
     std::optional<idempotency> idem;
     if (key) idem = idempotency{*key, digest};
     auto out = c_.store.submit(jobs, idem);
+    if (out.outcome == submit_outcome::created && c_.workers)
+      for (std::size_t i = 0; i < out.ids.size() && i < parsed_all.size(); ++i)
+        c_.workers->remember(out.ids[i], std::move(parsed_all[i]), jobs[i].case_json.size());
     respond_submitted(res, out, true);
   }
 
@@ -763,7 +772,10 @@ class api {
     auto outcome = c_.store.cancel(id);
     if (outcome == cancel_outcome::not_found) return not_found(res, id);
     if (outcome == cancel_outcome::requested && c_.workers) c_.workers->request_cancel(id);
-    if (outcome == cancel_outcome::canceled) c_.waiters.notify(id);
+    if (outcome == cancel_outcome::canceled) {
+      c_.waiters.notify(id);
+      if (c_.workers) c_.workers->forget(id);
+    }
     auto record = c_.store.get(id);
     if (!record) return not_found(res, id);
     if (outcome == cancel_outcome::finished) {
@@ -951,6 +963,7 @@ void install_api(httplib::Server& server, api_context ctx) {
     const auto level = res.status >= 500   ? spdlog::level::warn
                        : res.status >= 400 ? spdlog::level::info
                                            : spdlog::level::debug;
+    if (!log_enabled(level)) return;
     log_event(level, "http request",
               {{"method", req.method}, {"path", req.path}, {"route", route}, {"status", res.status},
                {"ms", std::round(seconds * 1e5) / 100}, {"remote", req.remote_addr}});

@@ -279,6 +279,7 @@ job_store::lease job_store::borrow() {
   sqlite3_busy_timeout(c->db, options_.busy_timeout_ms);
   c->exec(options_.synchronous_full ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
   c->exec("PRAGMA foreign_keys=ON");
+  if (!options_.auto_checkpoint) c->exec("PRAGMA wal_autocheckpoint=0");
   if (options_.max_page_count) {
     std::string sql = "PRAGMA max_page_count=" + std::to_string(*options_.max_page_count);
     c->exec(sql.c_str());

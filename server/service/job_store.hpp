@@ -116,6 +116,10 @@ struct store_options {
   std::string path;             // database file, created when missing
   int busy_timeout_ms = 5000;   // how long SQLite waits for another process's lock
   bool synchronous_full = false;  // PRAGMA synchronous=FULL (fsync every commit)
+  // SQLite's automatic checkpoint runs inside the commit that crosses 1000 WAL
+  // pages, fsync included, while this process's writers wait. false turns it
+  // off: the owner then calls checkpoint() from a thread of its own.
+  bool auto_checkpoint = true;
   // Test seams.
   std::function<std::int64_t()> clock;  // milliseconds since the epoch; default: system clock
   // Called with the operation name before each write transaction begins

@@ -18,6 +18,10 @@ void setup_logging();
 // Formats one log line (without the newline): exposed for tests.
 std::string format_log_line(std::string_view time, std::string_view level, std::string_view message);
 
+// True when a line at `level` would be written (check it before building
+// fields for a frequent event).
+inline bool log_enabled(spdlog::level::level_enum level) { return spdlog::default_logger_raw()->should_log(level); }
+
 // Logs `message` with extra structured fields merged into the line.
 void log_event(spdlog::level::level_enum level, std::string_view message, const nlohmann::json& fields);
 

@@ -6,6 +6,7 @@
 #include <malloc.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -79,6 +80,7 @@ int service_app::start() {
   store_options so;
   so.path = config_.db_path;
   so.busy_timeout_ms = config_.busy_timeout_ms;
+  so.auto_checkpoint = false;  // the workers' supervisor checkpoints, off the commit path
   store_ = std::make_unique<job_store>(so);
   if (int n = store_->recover_abandoned(config_.max_attempts); n > 0)
     log_event(spdlog::level::warn, "requeued jobs left running by a previous process",
@@ -91,6 +93,7 @@ int service_app::start() {
   wo.max_attempts = config_.max_attempts;
   wo.owner_prefix = process_identity();
   wo.solve = hooks_.solve;
+  wo.checkpoint = true;
   workers_ = std::make_unique<worker_pool>(*store_, metrics_, wo);
   workers_->on_finished([this](std::int64_t id) { waiters_.notify(id); });
   workers_->start();
@@ -107,6 +110,15 @@ int service_app::start() {
   server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
   install_api(*server_, api_context{config_, *store_, workers_.get(), metrics_, draining_, waiters_});
 
+  // cpp-httplib 0.11 listens with a backlog of 5: a burst of new connections
+  // (32 clients starting at once) overflows it and a dropped SYN costs the
+  // client a 1 s retransmission. Linux lets a second listen() raise the
+  // backlog of the bound socket, which the socket-options hook hands us.
+  int listen_fd = -1;
+  server_->set_socket_options([&listen_fd](socket_t sock) {
+    httplib::default_socket_options(sock);
+    listen_fd = sock;
+  });
   if (config_.port == 0) {
     port_ = server_->bind_to_any_port(config_.bind);
   } else {
@@ -114,6 +126,7 @@ int service_app::start() {
   }
   if (port_ <= 0)
     throw std::runtime_error("cannot listen on " + config_.bind + ":" + std::to_string(config_.port));
+  if (listen_fd >= 0) ::listen(listen_fd, 512);
   listener_ = std::thread([this] { server_->listen_after_bind(); });
   const auto give_up = steady::now() + std::chrono::seconds(5);
   while (!server_->is_running() && steady::now() < give_up)
@@ -137,6 +150,13 @@ bool service_app::shutdown() {
       workers_->interrupt();
     }
     in_time = workers_->join(t0 + seconds(0.9 * grace));
+  }
+  if (store_) {
+    try {
+      store_->checkpoint();
+    } catch (const std::exception&) {
+      // SQLite checkpoints again when the last connection closes.
+    }
   }
   if (server_) {
     server_->stop();

@@ -47,7 +47,7 @@ worker_pool::~worker_pool() {
 
 void worker_pool::start() {
   for (auto& s : slots_) threads_.emplace_back([this, p = s.get()] { run(*p); });
-  if (!slots_.empty()) supervisor_ = std::thread([this] { supervise(); });
+  if (!slots_.empty() || options_.checkpoint) supervisor_ = std::thread([this] { supervise(); });
 }
 
 void worker_pool::notify() {
@@ -61,6 +61,35 @@ void worker_pool::notify() {
 void worker_pool::request_cancel(std::int64_t id) {
   for (auto& s : slots_)
     if (s->job.load() == id) s->cancel = true;
+}
+
+namespace {
+constexpr std::size_t max_prepared_cost = 16u << 20;  // bytes, roughly
+}
+
+void worker_pool::remember(std::int64_t id, parsed_case parsed, std::size_t text_size) {
+  if (slots_.empty()) return;
+  const std::size_t cost = 1024 + 8 * text_size;  // nlohmann's tree is ~8x its text
+  std::lock_guard lock(prepared_mutex_);
+  while (!prepared_.empty() && prepared_cost_ + cost > max_prepared_cost) {
+    prepared_cost_ -= prepared_.begin()->second.cost;
+    prepared_.erase(prepared_.begin());
+  }
+  if (cost > max_prepared_cost) return;
+  prepared_cost_ += cost;
+  prepared_.insert_or_assign(id, prepared{std::move(parsed), cost});
+}
+
+void worker_pool::forget(std::int64_t id) { (void)take_prepared(id); }
+
+std::optional<parsed_case> worker_pool::take_prepared(std::int64_t id) {
+  std::lock_guard lock(prepared_mutex_);
+  auto it = prepared_.find(id);
+  if (it == prepared_.end()) return std::nullopt;
+  prepared_cost_ -= it->second.cost;
+  auto out = std::move(it->second.parsed);
+  prepared_.erase(it);
+  return out;
 }
 
 void worker_pool::stop_claiming() {
@@ -215,11 +244,15 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
   // The stored case was validated when it was submitted; parse it again to get
   // the solver's types (and to refuse a row that was edited by hand).
   parsed_case parsed;
-  try {
-    parsed = parse_case(nlohmann::json::parse(job.case_json));
-  } catch (const std::exception& e) {
-    finish_failed(std::string("stored case is not valid JSON: ") + e.what());
-    return;
+  if (auto ready = take_prepared(job.id)) {
+    parsed = std::move(*ready);
+  } else {
+    try {
+      parsed = parse_case(nlohmann::json::parse(job.case_json));
+    } catch (const std::exception& e) {
+      finish_failed(std::string("stored case is not valid JSON: ") + e.what());
+      return;
+    }
   }
   if (!parsed.value) {
     std::string reason = "stored case is not valid";
@@ -272,8 +305,9 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
       if (!ok)
         log_event(spdlog::level::warn, "job was taken from this worker; result discarded", {{"job", job.id}});
       metrics_.observe_solve(result.converged ? "succeeded" : "succeeded_not_converged", solve_seconds);
-      log_event(spdlog::level::debug, "job succeeded",
-                {{"job", job.id}, {"solve_ms", solve_seconds * 1000.0}, {"converged", result.converged}});
+      if (log_enabled(spdlog::level::debug))
+        log_event(spdlog::level::debug, "job succeeded",
+                  {{"job", job.id}, {"solve_ms", solve_seconds * 1000.0}, {"converged", result.converged}});
       if (finished_) finished_(job.id);
       return;
     }
@@ -318,6 +352,13 @@ void worker_pool::supervise() {
         if (renew) store_.renew_lease(id, s->owner, options_.lease_ms);
       } catch (const std::exception& e) {
         log_event(spdlog::level::warn, "lease upkeep failed", {{"job", id}, {"error", e.what()}});
+      }
+    }
+    if (options_.checkpoint) {
+      try {
+        store_.checkpoint();
+      } catch (const std::exception& e) {
+        log_event(spdlog::level::warn, "WAL checkpoint failed", {{"error", e.what()}});
       }
     }
     if (now - last_reap >= std::chrono::seconds(5)) {

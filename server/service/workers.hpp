@@ -17,12 +17,15 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <optional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "contract/case_json.hpp"
 #include "service/job_store.hpp"
 #include "service/metrics.hpp"
 #include "shearfoil/solver/solve.hpp"
@@ -34,6 +37,7 @@ struct worker_options {
   std::int64_t lease_ms = 30000;
   std::int64_t progress_interval_ms = 200;
   int max_attempts = 3;
+  bool checkpoint = false;  // the supervisor checkpoints the WAL (store without auto_checkpoint)
   std::string owner_prefix;  // unique per process; worker i owns "<prefix>/w<i>"
   // Test seam: the solve to run (default solver::solve), so tests can make it
   // throw, hang until canceled, or report progress at will.
@@ -53,6 +57,11 @@ class worker_pool {
   void start();
   void notify();                     // new work may be queued
   void request_cancel(std::int64_t id);  // in-memory fast path to a running job
+  // Hands the parsed form of a just-submitted job to the worker that will run
+  // it, sparing it a second schema validation; bounded (oldest dropped), and
+  // only an optimisation: a job without one is parsed from the database.
+  void remember(std::int64_t id, parsed_case parsed, std::size_t text_size);
+  void forget(std::int64_t id);
   void on_finished(job_finished_callback cb) { finished_ = std::move(cb); }
 
   // Shutdown, in order: stop claiming; wait until no job runs (true) or the
@@ -96,6 +105,14 @@ class worker_pool {
   std::atomic<bool> claiming_{true};
   std::atomic<bool> stopping_{false};
   std::uint64_t notifications_ = 0;  // guarded by mutex_
+  struct prepared {
+    parsed_case parsed;
+    std::size_t cost;
+  };
+  std::optional<parsed_case> take_prepared(std::int64_t id);
+  std::mutex prepared_mutex_;
+  std::map<std::int64_t, prepared> prepared_;
+  std::size_t prepared_cost_ = 0;
 };
 
 }  // namespace shearfoil::server
