@@ -72,6 +72,7 @@ paths:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '409': {$ref: '#/components/responses/Conflict'}
         '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/Multipart'}
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Unavailable'}
         '507': {$ref: '#/components/responses/StorageFull'}
@@ -531,6 +532,11 @@ components:
           schema: {$ref: '#/components/schemas/Problem'}
     TooLarge:
       description: The body is larger than --max-body.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Multipart:
+      description: The body was sent as multipart/form-data; send the JSON document itself (any other Content-Type is read as JSON).
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}

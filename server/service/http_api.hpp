@@ -4,8 +4,10 @@
 // known path with the wrong method answers 405 with an Allow header and an
 // unknown path 404, both as problem+json. Order of checks for each request:
 // route (404) -> method (405) -> bearer token on mutating methods (401) ->
-// draining (503 on POST) -> the handler. Store failures become 503 (busy, with
-// Retry-After) or 507 (disk full); any other exception a 500; nothing escapes.
+// draining (503 on POST) -> the handler. A POST body is JSON whatever its
+// Content-Type says (multipart/form-data excepted: 415). Store failures become
+// 503 (busy, with Retry-After) or 507 (disk full); any other exception a 500;
+// nothing escapes.
 #pragma once
 
 #include <httplib.h>
