@@ -11,7 +11,11 @@ pkgs=(build-essential cmake pkg-config git ca-certificates
       libgtest-dev libgmock-dev libbenchmark-dev
       python3 curl)
 if [[ "${SHEARFOIL_WITH_BROWSER:-1}" == 1 ]]; then
-  pkgs+=(chromium nodejs npm)
+  pkgs+=(chromium)
+  # Node.js and npm usually come with the machine (often not as Debian's
+  # packages, whose npm then conflicts); install Debian's only when missing.
+  command -v node >/dev/null 2>&1 || pkgs+=(nodejs)
+  command -v npm >/dev/null 2>&1 || pkgs+=(npm)
 fi
 
 missing=()
