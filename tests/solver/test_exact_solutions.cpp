@@ -75,7 +75,9 @@ TEST_P(UniformJoukowski, ErrorFallsAsPanelsAreRefined) {
     const double e_cp = cp_error(r, [&](ex::Vec2 p) { return foil.cpNearest(p, s.alpha_deg * deg); });
     // Cl errors of the cambered section are below 0.1% from 50 panels on and
     // change sign; require them to stay there, and the Cp error to fall.
-    if (n >= 100) EXPECT_LT(e_cl, std::max(prev_cl, 0.001 * foil.cl(s.alpha_deg * deg))) << n;
+    if (n >= 100) {
+      EXPECT_LT(e_cl, std::max(prev_cl, 0.001 * foil.cl(s.alpha_deg * deg))) << n;
+    }
     EXPECT_LT(e_cp, prev_cp) << n;
     prev_cl = e_cl;
     prev_cp = e_cp;
