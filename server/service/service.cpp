@@ -50,11 +50,15 @@ file_lock::file_lock(const std::string& path) {
   if (fd_ < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     int err = errno;
-    ::close(fd_);
-    fd_ = -1;
-    if (err == EWOULDBLOCK)
+    if (err == EWOULDBLOCK) {
+      ::close(fd_);
+      fd_ = -1;
       throw std::runtime_error(path + " is already served by another shearfoil process");
-    throw std::runtime_error("cannot lock " + path + ": " + std::strerror(err));
+    }
+    // A file system without flock (some network mounts): go on, but say that
+    // two servers on this file would take each other's running jobs.
+    log_event(spdlog::level::warn, "cannot lock the database file; run only one server on it",
+              {{"db", path}, {"error", std::strerror(err)}});
   }
 }
 

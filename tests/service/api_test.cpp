@@ -651,6 +651,27 @@ TEST(Api, DatabaseLockedAnswers503WithRetryAfter) {
   EXPECT_EQ(c.Get("/readyz")->status, 200);
 }
 
+TEST(Api, TheWalIsCheckpointedInTheBackground) {
+  temp_dir dir;
+  test_server s([](service_config& c) { c.workers = 2; }, &dir);
+  auto c = s.client();
+  json batch = json::array();
+  for (int i = 0; i < 300; ++i) batch.push_back(uniform_case(0.01 * i));
+  ASSERT_EQ(post_json(c, "/v1/jobs:batch", batch)->status, 202);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (s.store().counts()[job_status::succeeded] < 300 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(s.store().counts()[job_status::succeeded], 300);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  // SQLite's own checkpoint is off on the commit path; without the background
+  // one every result would still sit in the -wal file and the database file
+  // would hold only the schema.
+  const auto db_size = fs::file_size(dir.file("jobs.db"));
+  std::size_t results_bytes = 0;
+  for (int id = 1; id <= 300; id += 30) results_bytes += s.store().result(id)->size() * 30;
+  EXPECT_GT(db_size, results_bytes / 2) << "database file " << db_size << " bytes, results ~" << results_bytes;
+}
+
 TEST(Api, OneServerPerDatabaseFile) {
   temp_dir dir;
   test_server first([](service_config& c) { c.workers = 0; }, &dir);
