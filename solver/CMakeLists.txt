@@ -9,6 +9,8 @@ add_library(shearfoil_solver STATIC
   src/rotational.cpp
   src/forces.cpp
   src/solve.cpp
+  src/wind_field.cpp
+  src/flight.cpp
 )
 target_include_directories(shearfoil_solver PUBLIC include)
 target_link_libraries(shearfoil_solver PUBLIC Eigen3::Eigen)

@@ -9,3 +9,5 @@ find_package(nlohmann_json 3.11 REQUIRED)
 target_link_libraries(solver_seed_results_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(solver_seed_results_test PRIVATE
   SHEARFOIL_SEED_RESULTS="${CMAKE_CURRENT_SOURCE_DIR}/data/seed-results.json")
+shearfoil_add_test(solver_wind_field_test SOURCES test_wind_field.cpp LIBS shearfoil_solver)
+shearfoil_add_test(solver_flight_test SOURCES test_flight.cpp LIBS shearfoil_solver)

@@ -1,0 +1,223 @@
+// Flights through a wind field: the station transform (JAWSFL, SORT, JAWSAL)
+// and the crossing sweep with the uniform-centre-wind model (Fig. 5.18).
+#include "shearfoil/solver/flight.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "shearfoil/solver/solve.hpp"
+
+namespace shearfoil::solver {
+
+namespace {
+constexpr double deg = std::numbers::pi / 180.0;
+}
+
+station_onset::station_onset(const wind_model& model, const station& s, double chord_m, double airspeed,
+                             const station_options& o)
+    : model_(&model), st_(s), chord_(chord_m), airspeed_(airspeed), alpha_(o.alpha_deg * deg),
+      ca_(std::cos(alpha_)), sa_(std::sin(alpha_)), o_(o), half_(0.5 * o.square.size) {
+  if (!(std::isfinite(chord_m) && chord_m > 0.0)) throw std::invalid_argument("chord: must be > 0 (m)");
+  if (!(std::isfinite(airspeed) && airspeed > 0.0)) throw std::invalid_argument("airspeed: must be > 0 (m/s)");
+  if (o.direction != 1 && o.direction != -1) throw std::invalid_argument("direction: must be +1 or -1");
+  if (!(std::isfinite(s.x) && std::isfinite(s.altitude))) throw std::invalid_argument("station: must be finite");
+  if (!std::isfinite(alpha_)) throw std::invalid_argument("alpha_deg: must be finite");
+  if (!(std::isfinite(o.square.size) && o.square.size > 0.0)) throw std::invalid_argument("domain.size: must be > 0");
+  const vec2 c = o.square.center;
+  center_q_ = {c.x * ca_ + c.y * sa_, -c.x * sa_ + c.y * ca_};  // R(-alpha) c
+  if (o_.rule == interpolation::four_corner) {
+    const vec2 q[4] = {{center_q_.x - half_, center_q_.y - half_},
+                       {center_q_.x + half_, center_q_.y - half_},
+                       {center_q_.x + half_, center_q_.y + half_},
+                       {center_q_.x - half_, center_q_.y + half_}};
+    for (int i = 0; i < 4; ++i) {
+      const vec2 e = earth_point(q[i]);
+      const earth_wind w = wind_at(*model_, e.x, e.y);
+      corners_.w[i] = {airspeed_ - o_.direction * w.u, w.w};  // relative, m/s (SORT)
+    }
+  }
+}
+
+vec2 station_onset::earth_point(vec2 q) const {
+  return {st_.x - o_.direction * (q.x - center_q_.x) * chord_, st_.altitude + (q.y - center_q_.y) * chord_};
+}
+
+vec2 station_onset::path_velocity(vec2 q) const {
+  if (o_.rule == interpolation::four_corner) {
+    const earth_wind r = four_corner(corners_, center_q_.x - half_, center_q_.x + half_, center_q_.y - half_,
+                                     center_q_.y + half_, q.x, q.y);
+    return {r.u / airspeed_, r.w / airspeed_};
+  }
+  const vec2 e = earth_point(q);
+  const earth_wind w = wind_at(*model_, e.x, e.y);
+  return {(airspeed_ - o_.direction * w.u) / airspeed_, w.w / airspeed_};
+}
+
+vec2 station_onset::velocity(vec2 p) const {
+  const vec2 q{p.x * ca_ + p.y * sa_, -p.x * sa_ + p.y * ca_};
+  const vec2 v = path_velocity(q);
+  return {v.x * ca_ - v.y * sa_, v.x * sa_ + v.y * ca_};
+}
+
+double station_onset::vorticity(vec2 p) const {
+  constexpr double h = 1e-4;
+  const double dvdx = (velocity({p.x + h, p.y}).y - velocity({p.x - h, p.y}).y) / (2 * h);
+  const double dudy = (velocity({p.x, p.y + h}).x - velocity({p.x, p.y - h}).x) / (2 * h);
+  return dvdx - dudy;
+}
+
+vec2 station_onset::center_velocity() const { return path_velocity(center_q_); }
+
+earth_wind station_onset::wind_at_center() const {
+  const vec2 v = center_velocity();
+  return {o_.direction * (airspeed_ - v.x * airspeed_), v.y * airspeed_};
+}
+
+std::vector<vec2> station_wind(const wind_model& model, const station& s, double chord_m, double airspeed,
+                               const std::vector<vec2>& points, const station_options& o) {
+  const station_onset onset(model, s, chord_m, airspeed, o);
+  std::vector<vec2> out;
+  out.reserve(points.size());
+  for (const vec2& p : points) out.push_back(onset.velocity(p));
+  return out;
+}
+
+solve_case uniform_center_case(const solve_case& base, const station_onset& onset, double& theta_deg) {
+  const vec2 v = onset.center_velocity();
+  const double q = std::hypot(v.x, v.y);
+  theta_deg = std::atan2(v.y, v.x) / deg;
+  solve_case c = base;
+  c.onset = uniform_flow{q};
+  c.vertical_draft.reset();
+  c.alpha_deg = base.alpha_deg + theta_deg;
+  return c;
+}
+
+solve_case linear_center_case(const solve_case& base, const station_onset& onset, double& theta_deg) {
+  if (base.grid_domain.center.x != 0.0 || base.grid_domain.center.y != 0.0)
+    throw std::invalid_argument("domain.center: the linear-centre model needs the square centred on the leading edge");
+  solve_case c = uniform_center_case(base, onset, theta_deg);
+  const double ae = c.alpha_deg * deg;
+  const vec2 es{std::cos(ae), std::sin(ae)}, en{-std::sin(ae), std::cos(ae)};
+  constexpr double h = 1e-4;
+  auto along = [&](vec2 d) {  // directional derivative of the body velocity at the LE
+    const vec2 a = onset.velocity({h * d.x, h * d.y}), b = onset.velocity({-h * d.x, -h * d.y});
+    return vec2{(a.x - b.x) / (2 * h), (a.y - b.y) / (2 * h)};
+  };
+  const vec2 dn = along(en), ds = along(es);
+  const double q = std::get<uniform_flow>(c.onset).speed;
+  c.onset = linear_shear{q, dn.x * es.x + dn.y * es.y};  // dV_s/dn
+  draft d;
+  d.shape = draft_shape::linear;
+  d.speed = 0.0;
+  const double slope = ds.x * en.x + ds.y * en.y;  // dV_n/ds
+  // W = slope * s along +e_n. Stored so that the draft's direction is the one
+  // on the upstream half (s < 0), which decides the inflow edges the solver
+  // searches for U(y_inf): downward when slope > 0.
+  d.downward = slope > 0.0;
+  d.shear = d.downward ? -slope : slope;
+  c.vertical_draft = d;
+  c.cp_reference.stagnation_streamline = false;
+  c.cp_reference.speed = q;
+  return c;
+}
+
+crossing_table solve_crossing_uniform(const wind_model& model, const crossing_options& o) {
+  crossing_options u = o;
+  u.model = station_model::uniform_center;
+  return solve_crossing(model, u);
+}
+
+crossing_table solve_crossing(const wind_model& model, const crossing_options& o) {
+  crossing_table t;
+  const int total = static_cast<int>(o.x.size() * o.altitudes.size());
+  t.rows.reserve(static_cast<std::size_t>(total));
+  for (std::size_t a = 0; a < o.altitudes.size(); ++a)
+    for (std::size_t i = 0; i < o.x.size(); ++i) {
+      crossing_row r;
+      r.station = static_cast<int>(i);
+      r.x = o.x[i];
+      r.altitude = o.altitudes[a];
+      t.rows.push_back(r);
+    }
+  auto fail_all = [&](solve_status st, const std::string& msg) {
+    t.status = st;
+    t.message = msg;
+    for (crossing_row& r : t.rows) {
+      r.status = st;
+      r.message = msg;
+    }
+    return t;
+  };
+  if (std::string e = validate(model); !e.empty()) return fail_all(solve_status::bad_input, e);
+  if (!(std::isfinite(o.chord) && o.chord > 0.0)) return fail_all(solve_status::bad_input, "chord: must be > 0 (m)");
+  if (!(std::isfinite(o.airspeed) && o.airspeed > 0.0))
+    return fail_all(solve_status::bad_input, "airspeed: must be > 0 (m/s)");
+  if (o.direction != 1 && o.direction != -1) return fail_all(solve_status::bad_input, "direction: must be +1 or -1");
+
+  // The airfoil is prepared once from the base case with a uniform onset
+  // (its onset does not enter the prepared systems).
+  solve_case prep = o.base;
+  prep.onset = uniform_flow{1.0};
+  prep.vertical_draft.reset();
+  solve_status st;
+  std::string msg;
+  const prepared_airfoil pa = prepare(prep, st, msg);
+  if (st != solve_status::ok) return fail_all(st, msg);
+
+  station_options so;
+  so.direction = o.direction;
+  so.alpha_deg = o.base.alpha_deg;
+  so.square = o.base.grid_domain;
+  so.rule = o.rule;
+  int done = 0;
+  for (crossing_row& row : t.rows) {
+    if (o.cancel && o.cancel->load(std::memory_order_relaxed)) {
+      row.status = solve_status::canceled;
+      row.message = "canceled";
+      t.status = solve_status::canceled;
+      t.message = "canceled";
+      continue;
+    }
+    try {
+      const station_onset onset(model, {row.x, row.altitude}, o.chord, o.airspeed, so);
+      row.wind = onset.wind_at_center();
+      double theta_deg = 0.0;
+      const solve_case c = o.model == station_model::linear_center ? linear_center_case(o.base, onset, theta_deg)
+                                                                   : uniform_center_case(o.base, onset, theta_deg);
+      row.local_speed = std::hypot(onset.center_velocity().x, onset.center_velocity().y);
+      row.flow_angle_deg = theta_deg;
+      if (std::string e = validate(c); !e.empty()) {
+        row.status = solve_status::bad_input;
+        row.message = "station: local wind gives " + e;
+      } else {
+        const solve_result r = solve(pa, c, {nullptr, o.cancel});
+        row.status = r.status;
+        row.message = r.message;
+        row.converged = r.converged;
+        if (r.status == solve_status::ok || r.status == solve_status::not_converged) {
+          const double q2 = row.local_speed * row.local_speed, th = theta_deg * deg;
+          row.cl = r.cl;
+          row.cd = r.cd;
+          row.cm_le = r.cm_le;
+          row.cm_c4 = r.cm_c4;
+          row.cl_prime = q2 * (r.cl * std::cos(th) + r.cd * std::sin(th));
+          row.cm_le_prime = q2 * r.cm_le;
+          row.cm_c4_prime = q2 * r.cm_c4;
+        } else if (r.status == solve_status::canceled) {
+          t.status = solve_status::canceled;
+          t.message = "canceled";
+        }
+      }
+    } catch (const std::exception& ex) {
+      row.status = solve_status::bad_input;
+      row.message = ex.what();
+    }
+    ++done;
+    if (o.progress) o.progress(done, total);
+  }
+  return t;
+}
+
+}  // namespace shearfoil::solver
