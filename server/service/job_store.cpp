@@ -324,6 +324,14 @@ job_store::job_store(store_options options) : options_(std::move(options)) {
       throw store_error(SQLITE_MISMATCH, "database " + options_.path + " has schema version " +
                                              std::to_string(version) + ", newer than this program's");
     c->exec(schema_sql);
+    // Files made by the first build of this store lack jobs.name (appended
+    // here; new files have it before case_json).
+    bool has_name = false;
+    {
+      auto cols = c->prepare("SELECT name FROM pragma_table_info('jobs')");
+      while (cols.step()) has_name = has_name || cols.text(0) == "name";
+    }
+    if (!has_name) c->exec("ALTER TABLE jobs ADD COLUMN name TEXT");
     c->exec(("PRAGMA user_version=" + std::to_string(schema_version)).c_str());
     c->exec("COMMIT");
   } catch (...) {

@@ -104,6 +104,34 @@ TEST_F(JobStore, SubmitGetAndPersistAcrossReopen) {
   EXPECT_EQ(store->counts()[job_status::queued], 3);
 }
 
+TEST(JobStoreMigration, AFileWithoutTheNameColumnIsUpgraded) {
+  temp_dir dir;
+  const std::string path = dir.file("old.db");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "CREATE TABLE jobs (id INTEGER PRIMARY KEY AUTOINCREMENT, status TEXT NOT NULL, "
+                         "priority INTEGER NOT NULL DEFAULT 0, attempts INTEGER NOT NULL DEFAULT 0, "
+                         "created_ms INTEGER NOT NULL, updated_ms INTEGER NOT NULL, started_ms INTEGER, "
+                         "finished_ms INTEGER, lease_owner TEXT, lease_expires_ms INTEGER, "
+                         "cancel_requested INTEGER NOT NULL DEFAULT 0, progress_iteration INTEGER, "
+                         "progress_residual REAL, cl REAL, cd REAL, cm_le REAL, cm_c4 REAL, converged INTEGER, "
+                         "iterations INTEGER, solve_ms REAL, error TEXT, case_json TEXT NOT NULL);"
+                         "INSERT INTO jobs (status, created_ms, updated_ms, case_json) VALUES ('queued', 1, 1, '{}');"
+                         "PRAGMA user_version=1;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  store_options o;
+  o.path = path;
+  job_store store(o);
+  EXPECT_EQ(store.counts()[job_status::queued], 1);
+  new_job j{"{}", 0, "named"};
+  auto id = store.submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
+  EXPECT_EQ(store.get(id)->name, "named");
+  EXPECT_EQ(store.get(1)->name, "");
+}
+
 TEST_F(JobStore, ClaimsHighestPriorityThenOldest) {
   auto low = submit_one(*store, "{}", 0);
   auto high1 = submit_one(*store, "{}", 5);
