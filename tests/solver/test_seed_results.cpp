@@ -78,9 +78,10 @@ TEST_P(SeedCase, ReproducesThePublishedLiftAndUpstreamSpeed) {
   const double u_seed = sc["seed"]["u_inf"];
   const double u_tol = sc["tolerance"].value("u_inf_rel", 0.01);
   EXPECT_NEAR(r.u_upstream / u_seed, 1.0, u_tol) << r.u_upstream;
-  if (sc["seed"].contains("zero_lift_angle_deg"))
+  if (sc["seed"].contains("zero_lift_angle_deg")) {
     EXPECT_NEAR(std::abs(r.zero_lift_angle_deg), sc["seed"]["zero_lift_angle_deg"].get<double>(),
                 sc["tolerance"]["zero_lift_angle_abs_deg"].get<double>());
+  }
   // Non-uniform cases converge in fewer than 15 iterations.
   EXPECT_LT(r.iterations, 15);
 }
