@@ -205,26 +205,7 @@ double JoukowskiExact::stagnationTheta(double alpha) const {
 }
 
 PressureForces JoukowskiExact::integratePressure(double alpha, int n) const {
-  const Vec2 le = leadingEdge(), qc = quarterChordPoint();
-  double cx = 0.0, cy = 0.0, mle = 0.0, mqc = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double t = theta_te_ + 2.0 * kPi * j / n;
-    const double c = cp(t, alpha);
-    const Vec2 p = surface(t), d = surfaceTangent(t);
-    cx -= c * d.y;
-    cy += c * d.x;
-    mle -= c * ((p.x - le.x) * d.x + (p.y - le.y) * d.y);
-    mqc -= c * ((p.x - qc.x) * d.x + (p.y - qc.y) * d.y);
-  }
-  const double w = 2.0 * kPi / n;
-  PressureForces f;
-  f.cx = cx * w;
-  f.cy = cy * w;
-  f.cl = f.cy * std::cos(alpha) - f.cx * std::sin(alpha);
-  f.cd = f.cx * std::cos(alpha) + f.cy * std::sin(alpha);
-  f.cm_le = mle * w;
-  f.cm_c4 = mqc * w;
-  return f;
+  return integrateSurfacePressure([&](double t) { return cp(t, alpha); }, alpha, n);
 }
 
 }  // namespace shearfoil::testing

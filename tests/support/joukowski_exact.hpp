@@ -21,6 +21,7 @@
 // with chord = 1 (normalised).
 #pragma once
 
+#include <cmath>
 #include <complex>
 
 namespace shearfoil::testing {
@@ -111,6 +112,35 @@ class JoukowskiExact {
   // Trapezoidal (spectrally accurate) integral of the exact Cp over the
   // circle angle: an independent check of cl()/cmLE().
   PressureForces integratePressure(double alpha, int n = 4096) const;
+
+  // Integrates a surface pressure coefficient cp(theta) over the contour with
+  // the spectrally accurate periodic trapezoid rule on n points; forces and
+  // moments (about the leading edge and the quarter-chord point, nose-up +)
+  // resolved for a free stream at angle alpha.
+  template <class Cp>
+  PressureForces integrateSurfacePressure(Cp cp, double alpha, int n) const {
+    const Vec2 le = leadingEdge(), qc = quarterChordPoint();
+    double cx = 0.0, cy = 0.0, mle = 0.0, mqc = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double t = theta_te_ + kTwoPi * j / n;
+      const double c = cp(t);
+      const Vec2 p = surface(t), d = surfaceTangent(t);
+      cx -= c * d.y;
+      cy += c * d.x;
+      mle -= c * ((p.x - le.x) * d.x + (p.y - le.y) * d.y);
+      mqc -= c * ((p.x - qc.x) * d.x + (p.y - qc.y) * d.y);
+    }
+    const double w = kTwoPi / n;
+    PressureForces f;
+    f.cx = cx * w;
+    f.cy = cy * w;
+    f.cl = f.cy * std::cos(alpha) - f.cx * std::sin(alpha);
+    f.cd = f.cx * std::cos(alpha) + f.cy * std::sin(alpha);
+    f.cm_le = mle * w;
+    f.cm_c4 = mqc * w;
+    return f;
+  }
+  static constexpr double kTwoPi = 6.283185307179586476925286766559;
 
  private:
   double xz_, yz_, a_, c_;

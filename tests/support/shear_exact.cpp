@@ -264,27 +264,7 @@ double LinearShearExact::stagnationStreamlineSpeed(double x_up) const {
 }
 
 PressureForces LinearShearExact::pressureForces(double Q, double Uref, int n) const {
-  const Vec2 le = foil_.leadingEdge(), qc = foil_.quarterChordPoint();
-  const double tte = foil_.thetaTE();
-  double cx = 0.0, cy = 0.0, mle = 0.0, mqc = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double t = tte + 2.0 * kPi * j / n;
-    const double c = cp(t, Q, Uref);
-    const Vec2 p = foil_.surface(t), d = foil_.surfaceTangent(t);
-    cx -= c * d.y;
-    cy += c * d.x;
-    mle -= c * ((p.x - le.x) * d.x + (p.y - le.y) * d.y);
-    mqc -= c * ((p.x - qc.x) * d.x + (p.y - qc.y) * d.y);
-  }
-  const double w = 2.0 * kPi / n;
-  PressureForces f;
-  f.cx = cx * w;
-  f.cy = cy * w;
-  f.cl = f.cy * std::cos(alpha_) - f.cx * std::sin(alpha_);
-  f.cd = f.cx * std::cos(alpha_) + f.cy * std::sin(alpha_);
-  f.cm_le = mle * w;
-  f.cm_c4 = mqc * w;
-  return f;
+  return foil_.integrateSurfacePressure([&](double t) { return cp(t, Q, Uref); }, alpha_, n);
 }
 
 }  // namespace shearfoil::testing
