@@ -172,7 +172,9 @@ struct schema_ref {
 
 // One schema document, parsed once: the JSON (for writing rules and filling
 // defaults), the valijson schema of the whole document, and a valijson schema
-// for every oneOf branch, keyed by the branch's pointer.
+// for every oneOf branch, keyed by the branch's pointer. Branch schemas are
+// only needed to explain an error, and building them all costs ~5 ms (each
+// wraps the whole document), so they are built on first use, under a lock.
 class schema_set {
  public:
   explicit schema_set(std::string_view asset_path) {
@@ -188,8 +190,16 @@ class schema_set {
   const json& doc() const { return doc_; }
   const valijson::Schema& root() const { return root_; }
   const valijson::Schema* branch(const std::string& pointer) const {
+    if (!branch_pointers_.count(pointer)) return nullptr;
+    std::lock_guard lock(branch_mutex_);
     auto it = branches_.find(pointer);
-    return it == branches_.end() ? nullptr : it->second.get();
+    if (it != branches_.end()) return it->second.get();
+    json wrapper = {{"definitions", doc_.value("definitions", json::object())},
+                    {"allOf", json::array({{{"$ref", "#/x-document" + pointer}}})},
+                    {"x-document", doc_}};
+    auto schema = std::make_unique<valijson::Schema>();
+    populate(wrapper, *schema);
+    return branches_.emplace(pointer, std::move(schema)).first->second.get();
   }
 
   // Follows $ref (local "#/..." references only) from `node` at `pointer`.
@@ -215,9 +225,10 @@ class schema_set {
     parser.populateSchema(adapter, schema);
   }
 
-  // Every oneOf branch becomes a schema of its own: a wrapper document that
-  // carries the whole schema (so that "#/definitions/..." references resolve)
-  // and refers to the branch.
+  // Every oneOf branch becomes a schema of its own (on first use, in branch()):
+  // a wrapper document that carries the whole schema (so that
+  // "#/definitions/..." references resolve) and refers to the branch. Here the
+  // branches' pointers are only collected.
   void collect_branches(const json& node, const std::string& pointer) {
     if (node.is_object()) {
       for (auto it = node.begin(); it != node.end(); ++it) {
@@ -225,15 +236,7 @@ class schema_set {
         if (key == "default" || key == "examples" || key == "const" || key == "enum") continue;
         std::string child = pointer + "/" + escape_token(key);
         if (key == "oneOf" && it->is_array()) {
-          for (std::size_t i = 0; i < it->size(); ++i) {
-            std::string branch = child + "/" + std::to_string(i);
-            json wrapper = {{"definitions", doc_.value("definitions", json::object())},
-                            {"allOf", json::array({{{"$ref", "#/x-document" + branch}}})},
-                            {"x-document", doc_}};
-            auto schema = std::make_unique<valijson::Schema>();
-            populate(wrapper, *schema);
-            branches_.emplace(branch, std::move(schema));
-          }
+          for (std::size_t i = 0; i < it->size(); ++i) branch_pointers_.insert(child + "/" + std::to_string(i));
         }
         collect_branches(*it, child);
       }
@@ -245,7 +248,9 @@ class schema_set {
 
   json doc_;
   valijson::Schema root_;
-  std::map<std::string, std::unique_ptr<valijson::Schema>> branches_;
+  std::set<std::string> branch_pointers_;
+  mutable std::mutex branch_mutex_;
+  mutable std::map<std::string, std::unique_ptr<valijson::Schema>> branches_;
 };
 
 // The parsed schemas, by asset path; entries are created once and never
