@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${SHEARFOIL_CMAKE_ARGS:-} >/dev/null
-cmake --build build -j "${SHEARFOIL_JOBS:-2}"
+cmake --build build -j "${SHEARFOIL_JOBS:-2}" ${SHEARFOIL_TARGET:+--target "$SHEARFOIL_TARGET"}

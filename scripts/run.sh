@@ -5,5 +5,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SHEARFOIL_WITH_BROWSER=0 bash scripts/setup.sh
-bash scripts/build.sh
+SHEARFOIL_TARGET=shearfoil bash scripts/build.sh
 exec ./build/server/shearfoil serve "$@"
