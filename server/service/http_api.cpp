@@ -38,15 +38,7 @@ constexpr int max_priority = 100;
 
 // ------------------------------------------------------------------ helpers
 
-std::string iso_time(std::int64_t ms) {
-  std::time_t secs = static_cast<std::time_t>(ms / 1000);
-  std::tm tm{};
-  gmtime_r(&secs, &tm);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
-                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms % 1000));
-  return buf;
-}
+std::string iso_time(std::int64_t ms) { return iso_time_ms(ms); }
 
 std::optional<long long> to_integer(std::string_view text) {
   long long v = 0;

@@ -27,14 +27,7 @@ std::string json_string(std::string_view s) {
 
 std::string utc_time(std::chrono::system_clock::time_point t) {
   using namespace std::chrono;
-  auto ms = duration_cast<milliseconds>(t.time_since_epoch()).count();
-  std::time_t secs = static_cast<std::time_t>(ms / 1000);
-  std::tm tm{};
-  gmtime_r(&secs, &tm);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
-                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms % 1000));
-  return buf;
+  return iso_time_ms(duration_cast<milliseconds>(t.time_since_epoch()).count());
 }
 
 class json_formatter final : public spdlog::formatter {
@@ -101,6 +94,16 @@ void log_event(spdlog::level::level_enum level, std::string_view message, const 
                  ? fields.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
                  : std::string("{}");
   logger->log(level, "{}", payload);
+}
+
+std::string iso_time_ms(std::int64_t ms) {
+  std::time_t secs = static_cast<std::time_t>(ms / 1000);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms % 1000));
+  return buf;
 }
 
 }  // namespace shearfoil::server

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -17,6 +18,10 @@ void setup_logging();
 
 // Formats one log line (without the newline): exposed for tests.
 std::string format_log_line(std::string_view time, std::string_view level, std::string_view message);
+
+// UTC time of a Unix-epoch millisecond count as ISO 8601 with milliseconds,
+// "2026-12-13T07:04:43.123Z" (log lines and the API's timestamps).
+std::string iso_time_ms(std::int64_t ms_since_epoch);
 
 // True when a line at `level` would be written (check it before building
 // fields for a frequent event).

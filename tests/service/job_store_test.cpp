@@ -19,12 +19,12 @@ using testing::temp_dir;
 
 std::vector<new_job> make_jobs(int n, int priority = 0) {
   std::vector<new_job> jobs;
-  for (int i = 0; i < n; ++i) jobs.push_back({"{\"n\":" + std::to_string(i) + "}", priority});
+  for (int i = 0; i < n; ++i) jobs.push_back({"{\"n\":" + std::to_string(i) + "}", priority, {}});
   return jobs;
 }
 
 std::int64_t submit_one(job_store& s, const std::string& text = "{}", int priority = 0) {
-  new_job j{text, priority};
+  new_job j{text, priority, {}};
   return s.submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
 }
 
