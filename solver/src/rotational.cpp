@@ -196,21 +196,11 @@ vec2 vorticity_grid::unit_cell_velocity(std::size_t k, vec2 p) const {
 
 vec2 vorticity_grid::vorticity_velocity(const std::vector<double>& zp, vec2 p) const {
   double u = 0.0, v = 0.0;
-  const double near2 = 9.0 * h_ * h_, h2 = h_ * h_;
   for (std::size_t k = 0; k < zp.size(); ++k) {
-    const double z = zp[k];
-    if (z == 0.0) continue;
-    const vec2 c = nodes_[k];
-    const double dx = p.x - c.x, dy = p.y - c.y, r2 = dx * dx + dy * dy;
-    if (r2 > near2) {
-      const double s = z * h2 / (two_pi * r2);
-      u -= s * dy;
-      v += s * dx;
-    } else {
-      const vec2 w = cell_velocity_exact(p, c, h_);
-      u += z * w.x;
-      v += z * w.y;
-    }
+    if (zp[k] == 0.0) continue;
+    const vec2 w = unit_cell_velocity(k, p);
+    u += zp[k] * w.x;
+    v += zp[k] * w.y;
   }
   return {u, v};
 }
