@@ -944,20 +944,27 @@ void install_api(httplib::Server& server, api_context ctx) {
     write_problem(res, {500, "internal-error", "Internal error", what});
   });
 
+  // Requests are counted in the post-routing handler, which cpp-httplib runs
+  // before it writes the response: counted in the logger (after the write), a
+  // client could read /metrics before its previous request was counted.
   metrics* stats = &ctx.stats;
-  server.set_logger([stats](const Request& req, const Response& res) {
+  server.set_post_routing_handler([stats](const Request& req, Response& res) {
+    double seconds = 0;
+    if (request_start != steady::time_point{})
+      seconds = std::chrono::duration<double>(steady::now() - request_start).count();
+    stats->observe_http(route_label(req.path), req.method, res.status, seconds);
+  });
+  server.set_logger([](const Request& req, const Response& res) {
     double seconds = 0;
     if (request_start != steady::time_point{})
       seconds = std::chrono::duration<double>(steady::now() - request_start).count();
     request_start = {};
-    const std::string route = route_label(req.path);
-    stats->observe_http(route, req.method, res.status, seconds);
     const auto level = res.status >= 500   ? spdlog::level::warn
                        : res.status >= 400 ? spdlog::level::info
                                            : spdlog::level::debug;
     if (!log_enabled(level)) return;
     log_event(level, "http request",
-              {{"method", req.method}, {"path", req.path}, {"route", route}, {"status", res.status},
+              {{"method", req.method}, {"path", req.path}, {"route", route_label(req.path)}, {"status", res.status},
                {"ms", std::round(seconds * 1e5) / 100}, {"remote", req.remote_addr}});
   });
 }
