@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "shearfoil/solver/onset.hpp"
 #include "shearfoil/solver/solve.hpp"
 
 namespace shearfoil::solver {
@@ -147,6 +148,13 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
     for (crossing_row& r : t.rows) {
       r.status = st;
       r.message = msg;
+      if (o.keep_results) {
+        solve_result res;
+        res.status = st;
+        res.message = msg;
+        res.converged = false;
+        t.results.push_back(std::move(res));
+      }
     }
     return t;
   };
@@ -163,8 +171,9 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
   prep.vertical_draft.reset();
   solve_status st;
   std::string msg;
-  const prepared_airfoil pa = prepare(prep, st, msg);
+  prepared_airfoil pa = prepare(prep, st, msg);
   if (st != solve_status::ok) return fail_all(st, msg);
+  if (o.model == station_model::rotational) prepare_grid(pa, o.base.grid_domain, o.base.want_field);
 
   station_options so;
   so.direction = o.direction;
@@ -178,41 +187,90 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
       row.message = "canceled";
       t.status = solve_status::canceled;
       t.message = "canceled";
+      if (o.keep_results) {
+        solve_result r;
+        r.status = solve_status::canceled;
+        r.message = "canceled";
+        r.converged = false;
+        t.results.push_back(std::move(r));
+      }
       continue;
     }
+    solve_result kept;
+    kept.converged = false;
     try {
       const station_onset onset(model, {row.x, row.altitude}, o.chord, o.airspeed, so);
       row.wind = onset.wind_at_center();
-      double theta_deg = 0.0;
-      const solve_case c = o.model == station_model::linear_center ? linear_center_case(o.base, onset, theta_deg)
-                                                                   : uniform_center_case(o.base, onset, theta_deg);
-      row.local_speed = std::hypot(onset.center_velocity().x, onset.center_velocity().y);
+      const vec2 vc = onset.center_velocity();
+      row.local_speed = std::hypot(vc.x, vc.y);
+      double theta_deg = std::atan2(vc.y, vc.x) / deg;
+      solve_case c;
+      if (o.model == station_model::rotational) {
+        c = o.base;
+        c.onset = uniform_flow{1.0};  // replaced by the station's onset below
+        c.vertical_draft.reset();
+        c.cp_reference.stagnation_streamline = false;
+        c.cp_reference.speed = 1.0;  // V_air: the solve gives the primed coefficients
+      } else {
+        c = o.model == station_model::linear_center ? linear_center_case(o.base, onset, theta_deg)
+                                                    : uniform_center_case(o.base, onset, theta_deg);
+      }
       row.flow_angle_deg = theta_deg;
       if (std::string e = validate(c); !e.empty()) {
         row.status = solve_status::bad_input;
         row.message = "station: local wind gives " + e;
+      } else if (!(row.local_speed > 0.0 && std::isfinite(row.local_speed))) {
+        row.status = solve_status::bad_input;
+        row.message = "station: no relative wind at the square's centre";
       } else {
-        const solve_result r = solve(pa, c, {nullptr, o.cancel});
+        solve_result r;
+        if (o.model == station_model::rotational) {
+          const sampled_onset field([&onset](vec2 p) { return onset.velocity(p); }, c.grid_domain);
+          r = solve(pa, c, field, {nullptr, o.cancel});
+        } else {
+          r = solve(pa, c, {nullptr, o.cancel});
+        }
         row.status = r.status;
         row.message = r.message;
         row.converged = r.converged;
         if (r.status == solve_status::ok || r.status == solve_status::not_converged) {
           const double q2 = row.local_speed * row.local_speed, th = theta_deg * deg;
-          row.cl = r.cl;
-          row.cd = r.cd;
-          row.cm_le = r.cm_le;
-          row.cm_c4 = r.cm_c4;
-          row.cl_prime = q2 * (r.cl * std::cos(th) + r.cd * std::sin(th));
-          row.cm_le_prime = q2 * r.cm_le;
-          row.cm_c4_prime = q2 * r.cm_c4;
+          const double ct = std::cos(th), st = std::sin(th);
+          if (o.model == station_model::rotational) {
+            // r is referenced to V_air and resolved normal to the path.
+            row.cl_prime = r.cl;
+            row.cm_le_prime = r.cm_le;
+            row.cm_c4_prime = r.cm_c4;
+            row.cl = (r.cl * ct - r.cd * st) / q2;
+            row.cd = (r.cd * ct + r.cl * st) / q2;
+            row.cm_le = r.cm_le / q2;
+            row.cm_c4 = r.cm_c4 / q2;
+          } else {
+            // r is referenced to q and resolved normal to the local wind.
+            row.cl = r.cl;
+            row.cd = r.cd;
+            row.cm_le = r.cm_le;
+            row.cm_c4 = r.cm_c4;
+            row.cl_prime = q2 * (r.cl * ct + r.cd * st);
+            row.cm_le_prime = q2 * r.cm_le;
+            row.cm_c4_prime = q2 * r.cm_c4;
+          }
         } else if (r.status == solve_status::canceled) {
           t.status = solve_status::canceled;
           t.message = "canceled";
         }
+        if (o.keep_results) kept = std::move(r);
       }
     } catch (const std::exception& ex) {
       row.status = solve_status::bad_input;
       row.message = ex.what();
+    }
+    if (o.keep_results) {
+      if (kept.status == solve_status::ok && row.status != solve_status::ok) {
+        kept.status = row.status;
+        kept.message = row.message;
+      }
+      t.results.push_back(std::move(kept));
     }
     ++done;
     if (o.progress) o.progress(done, total);

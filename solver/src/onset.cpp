@@ -2,6 +2,7 @@
 // DBLSN) rotated by the angle of attack (ROTATE).
 #include "shearfoil/solver/onset.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -133,6 +134,122 @@ bool onset_field::uniform() const {
 
 double onset_field::speed_scale() const {
   return std::visit([](const auto& h) { return h.speed; }, head_);
+}
+
+}  // namespace shearfoil::solver
+
+// ---------------------------------------------------------------- sampled
+
+namespace shearfoil::solver {
+
+sampled_onset::sampled_onset(std::function<vec2(vec2)> velocity, const domain& square, int refine)
+    : v_(std::move(velocity)) {
+  // The lattice has one ghost node beyond each side of the square, so the
+  // bicubic stencil is centred up to the boundary: M = m + 2 nodes per side,
+  // node (I, J) at (x_l + (I - 1) h, y_b + (J - 1) h).
+  const int m = std::max(1, refine) * (square.grid - 1) + 1;
+  h_ = square.size / (m - 1);
+  m_ = m + 2;
+  x0_ = square.center.x - 0.5 * square.size - h_;
+  y0_ = square.center.y - 0.5 * square.size - h_;
+  const int M = m_;
+  const double xl = x0_ + h_;
+  psi_.assign(static_cast<std::size_t>(M) * M, 0.0);
+  auto at = [&](int I, int J) -> double& { return psi_[static_cast<std::size_t>(J) * M + I]; };
+  // Simpson's rule on one lattice interval from a to b (a, b one step apart).
+  auto simpson = [&](vec2 a, vec2 b, bool along_y) {
+    const vec2 mid{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    const vec2 fa = v_(a), fm = v_(mid), fb = v_(b);
+    return along_y ? h_ * (fa.x + 4.0 * fm.x + fb.x) / 6.0 : h_ * (fa.y + 4.0 * fm.y + fb.y) / 6.0;
+  };
+  // Up the inflow (left) edge: psi = int u dy.
+  for (int J = 1; J < M; ++J) {
+    const double y = y0_ + J * h_;
+    at(1, J) = at(1, J - 1) + simpson({xl, y - h_}, {xl, y}, true);
+  }
+  // Along each row from the left edge: psi -= int v dx (and back one node
+  // to the ghost column).
+  for (int J = 0; J < M; ++J) {
+    const double y = y0_ + J * h_;
+    for (int I = 2; I < M; ++I) {
+      const double x = x0_ + I * h_;
+      at(I, J) = at(I - 1, J) - simpson({x - h_, y}, {x, y}, false);
+    }
+    at(0, J) = at(1, J) + simpson({x0_, y}, {xl, y}, false);
+  }
+  psi_le_ = lattice_psi(0.0, 0.0);
+  const vec2 le = v_({0.0, 0.0});
+  const double s = std::hypot(le.x, le.y);
+  scale_ = std::isfinite(s) && s > 0.0 ? s : 1.0;
+}
+
+double sampled_onset::lattice_psi(double x, double y) const {
+  const int M = m_;
+  // Clamped onto the square (lattice nodes 1 .. M - 2).
+  const double fx = std::clamp((x - x0_) / h_, 1.0, double(M - 2));
+  const double fy = std::clamp((y - y0_) / h_, 1.0, double(M - 2));
+  const int i = std::min(static_cast<int>(fx), M - 3), j = std::min(static_cast<int>(fy), M - 3);
+  const double tx = fx - i, ty = fy - j;
+  // Catmull-Rom weights over nodes i - 1 .. i + 2 (all on the lattice).
+  auto weights = [](double t, double w[4]) {
+    const double t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
+    w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
+    w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
+    w[3] = 0.5 * (t3 - t2);
+  };
+  double wx[4], wy[4];
+  weights(tx, wx);
+  weights(ty, wy);
+  double sum = 0.0;
+  for (int b = 0; b < 4; ++b) {
+    const std::size_t row = static_cast<std::size_t>(j - 1 + b) * M;
+    double r = 0.0;
+    for (int a = 0; a < 4; ++a) r += wx[a] * psi_[row + static_cast<std::size_t>(i - 1 + a)];
+    sum += wy[b] * r;
+  }
+  return sum;
+}
+
+double sampled_onset::stream_function(vec2 p) const { return lattice_psi(p.x, p.y) - psi_le_; }
+
+double sampled_onset::vorticity(vec2 p) const {
+  constexpr double d = 1e-4;
+  const double dvdx = (v_({p.x + d, p.y}).y - v_({p.x - d, p.y}).y) / (2 * d);
+  const double dudy = (v_({p.x, p.y + d}).x - v_({p.x, p.y - d}).x) / (2 * d);
+  return dvdx - dudy;
+}
+
+// ---------------------------------------------------------------- inflow
+
+std::vector<boundary_node> inflow_boundary(const onset_model& onset, const domain& square, int n) {
+  const double h = square.size / (n - 1);
+  const double x0 = square.center.x - 0.5 * square.size, y0 = square.center.y - 0.5 * square.size;
+  struct walked {
+    boundary_node at;
+    vec2 inward;
+  };
+  std::vector<walked> walk;
+  for (int i = n - 1; i >= 1; --i) walk.push_back({{i, 0}, {0.0, 1.0}});
+  for (int j = 0; j < n; ++j) walk.push_back({{0, j}, {1.0, 0.0}});
+  for (int i = 1; i < n; ++i) walk.push_back({{i, n - 1}, {0.0, -1.0}});
+  std::vector<unsigned char> in(walk.size());
+  for (std::size_t k = 0; k < walk.size(); ++k) {
+    const vec2 p{x0 + walk[k].at.i * h, y0 + walk[k].at.j * h};
+    const vec2 v = onset.velocity(p);
+    const double flux = v.x * walk[k].inward.x + v.y * walk[k].inward.y;
+    in[k] = flux > 1e-9 * std::hypot(v.x, v.y);
+  }
+  // The left-edge node nearest the leading edge's height.
+  const int jle = std::clamp(static_cast<int>(std::lround((0.0 - y0) / h)), 0, n - 1);
+  const std::size_t seed = static_cast<std::size_t>(n - 1 + jle);
+  std::vector<boundary_node> out;
+  if (!in[seed]) return out;
+  std::size_t a = seed, b = seed;
+  while (a > 0 && in[a - 1]) --a;
+  while (b + 1 < walk.size() && in[b + 1]) ++b;
+  for (std::size_t k = a; k <= b; ++k) out.push_back(walk[k].at);
+  return out;
 }
 
 }  // namespace shearfoil::solver

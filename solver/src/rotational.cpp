@@ -142,34 +142,29 @@ double fourth_order_derivative(const double* f, int stride, int count, int i, do
   return (25.0 * at(i) - 48.0 * at(i - 1) + 36.0 * at(i - 2) - 16.0 * at(i - 3) + 3.0 * at(i - 4)) / (12.0 * h);
 }
 
-vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const onset_field& onset)
-    : n_(d.grid), h_(d.size / (d.grid - 1)), x0_(d.center.x - 0.5 * d.size), y0_(d.center.y - 0.5 * d.size),
-      draft_down_(onset.has_draft() && onset.draft_down()), draft_up_(onset.has_draft() && !onset.draft_down()),
-      onset_(onset) {
+namespace {
+std::vector<vec2> grid_nodes(const domain& d) {
+  const int n = d.grid;
+  const double h = d.size / (n - 1), x0 = d.center.x - 0.5 * d.size, y0 = d.center.y - 0.5 * d.size;
+  std::vector<vec2> out(static_cast<std::size_t>(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(j) * n + i] = {x0 + i * h, y0 + j * h};
+  return out;
+}
+std::vector<unsigned char> blocked_nodes(const std::vector<vec2>& nodes, const panel_geometry& g) {
+  std::vector<unsigned char> out(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    out[k] = inside_contour(g.nodes, nodes[k]) || distance_to_contour(g.nodes, nodes[k]) < 1e-6;
+  return out;
+}
+}  // namespace
+
+vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset)
+    : n_(d.grid), h_(d.size / (d.grid - 1)), x0_(d.center.x - 0.5 * d.size), y0_(d.center.y - 0.5 * d.size), d_(d),
+      node_store_(std::make_shared<const std::vector<vec2>>(grid_nodes(d))),
+      blocked_store_(std::make_shared<const std::vector<unsigned char>>(blocked_nodes(*node_store_, g))),
+      nodes_(*node_store_), blocked_(*blocked_store_), onset_(&onset) {
   const int n = n_;
-  nodes_.resize(static_cast<std::size_t>(n) * n);
-  blocked_.assign(nodes_.size(), 0);
-  u0_.resize(nodes_.size());
-  v0_.resize(nodes_.size());
-  zeta0_.resize(nodes_.size());
-  psi0_.resize(nodes_.size());
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int k = index(i, j);
-      nodes_[k] = node(i, j);
-      const vec2 v = onset.velocity(nodes_[k]);
-      u0_[k] = v.x;
-      v0_[k] = v.y;
-      psi0_[k] = onset.stream_function(nodes_[k]);
-      blocked_[k] = inside_contour(g.nodes, nodes_[k]) || distance_to_contour(g.nodes, nodes_[k]) < 1e-6;
-    }
-  // Onset vorticity zeta0 = dv/dx - du/dy by fourth-order differences.
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double dvdx = fourth_order_derivative(&v0_[index(0, j)], 1, n, i, h_);
-      const double dudy = fourth_order_derivative(&u0_[index(i, 0)], n, n, j, h_);
-      zeta0_[index(i, j)] = dvdx - dudy;
-    }
   // Kernel tables for node-to-node offsets (di, dj) in [-(n-1), n-1].
   const int m = 2 * n - 1;
   std::vector<std::vector<double>> k(3, std::vector<double>(static_cast<std::size_t>(m) * m));
@@ -182,6 +177,37 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
       k[2][q] = cell_stream_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
     }
   conv_ = std::make_shared<grid_convolver>(n, k);
+  set_onset();
+}
+
+vorticity_grid::vorticity_grid(const vorticity_grid& o, const onset_model& onset)
+    : n_(o.n_), h_(o.h_), x0_(o.x0_), y0_(o.y0_), d_(o.d_), node_store_(o.node_store_), blocked_store_(o.blocked_store_),
+      nodes_(*node_store_), blocked_(*blocked_store_), onset_(&onset), conv_(o.conv_) {
+  set_onset();
+}
+
+void vorticity_grid::set_onset() {
+  const domain& d = d_;
+  const int n = n_;
+  const onset_model& onset = *onset_;
+  for (const boundary_node& b : inflow_boundary(onset, d, d.grid)) inflow_.push_back(index(b.i, b.j));
+  u0_.resize(nodes_.size());
+  v0_.resize(nodes_.size());
+  zeta0_.resize(nodes_.size());
+  psi0_.resize(nodes_.size());
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    const vec2 v = onset.velocity(nodes_[k]);
+    u0_[k] = v.x;
+    v0_[k] = v.y;
+    psi0_[k] = onset.stream_function(nodes_[k]);
+  }
+  // Onset vorticity zeta0 = dv/dx - du/dy by fourth-order differences.
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double dvdx = fourth_order_derivative(&v0_[index(0, j)], 1, n, i, h_);
+      const double dudy = fourth_order_derivative(&u0_[index(i, 0)], n, n, j, h_);
+      zeta0_[index(i, j)] = dvdx - dudy;
+    }
 }
 
 vec2 vorticity_grid::unit_cell_velocity(std::size_t k, vec2 p) const {
@@ -229,16 +255,8 @@ void vorticity_grid::vorticity_stream_at_nodes(const std::vector<double>& zp, st
 }
 
 std::vector<double> vorticity_grid::transport(const std::vector<double>& psi) const {
-  const int n = n_;
-  // The inflow path, ordered so that psi increases along it: the left edge,
-  // preceded by the bottom edge (run right to left) for an updraft and
-  // followed by the top edge for a downdraft.
-  std::vector<int> path;
-  if (draft_up_)
-    for (int i = n - 1; i >= 1; --i) path.push_back(index(i, 0));
-  for (int j = 0; j < n; ++j) path.push_back(index(0, j));
-  if (draft_down_)
-    for (int i = 1; i < n; ++i) path.push_back(index(i, n - 1));
+  // The inflow path, ordered so that psi increases along it.
+  const std::vector<int>& path = inflow_;
   // Node values along the path, then a table refined 4x by cubic
   // interpolation of the perturbation psi - psi0 and of zeta0 (psi0 exact).
   std::vector<double> pn, dn, zn;
@@ -263,7 +281,7 @@ std::vector<double> vorticity_grid::transport(const std::vector<double>& psi) co
       } else {
         const double t = double(q) / refine;
         const vec2 x{xn[k].x + t * (xn[k + 1].x - xn[k].x), xn[k].y + t * (xn[k + 1].y - xn[k].y)};
-        p = onset_.stream_function(x) + cubic_at(dn, k, t);
+        p = onset_->stream_function(x) + cubic_at(dn, k, t);
         z = cubic_at(zn, k, t);
       }
       if (!ps.empty() && !(p > ps.back())) {

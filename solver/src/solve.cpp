@@ -110,7 +110,7 @@ struct upstream_point {
 // boundary depends on the domain size), so it defines no far-upstream speed;
 // the seed's linear-shear value U(y_inf) = U0 = 5.26 shows it did not use it.
 template <class Psi>
-upstream_point find_upstream(const panel_geometry& g, const Eigen::VectorXd& vs, const onset_field& onset,
+upstream_point find_upstream(const panel_geometry& g, const Eigen::VectorXd& vs, const onset_model& onset,
                              const domain& d, Psi psi) {
   const int n = g.size();
   // Stagnation point: V_s changes sign from negative (lower surface, flow
@@ -134,15 +134,20 @@ upstream_point find_upstream(const panel_geometry& g, const Eigen::VectorXd& vs,
   }
   const vec2 probe{s.x + 1e-7 * nrm.x, s.y + 1e-7 * nrm.y};
   const double target = psi(probe);
-  const double xl = d.center.x - 0.5 * d.size, xr = d.center.x + 0.5 * d.size;
+  const double xl = d.center.x - 0.5 * d.size;
   const double yb = d.center.y - 0.5 * d.size, yt = d.center.y + 0.5 * d.size;
-  // Inflow path: [bottom edge right -> left for updrafts] + left edge bottom ->
-  // top + [top edge left -> right for downdrafts], as a function of arc length.
+  // The inflow path (psi increasing along it), as legs between boundary
+  // points 1/64 of a side apart.
   struct leg { vec2 a, b; };
   std::vector<leg> legs;
-  if (onset.has_draft() && !onset.draft_down()) legs.push_back({{xr, yb}, {xl, yb}});
-  legs.push_back({{xl, yb}, {xl, yt}});
-  if (onset.has_draft() && onset.draft_down()) legs.push_back({{xl, yt}, {xr, yt}});
+  {
+    constexpr int per_side = 65;
+    const double h = d.size / (per_side - 1);
+    const std::vector<boundary_node> path = inflow_boundary(onset, d, per_side);
+    for (std::size_t k = 0; k + 1 < path.size(); ++k)
+      legs.push_back({{xl + path[k].i * h, yb + path[k].j * h}, {xl + path[k + 1].i * h, yb + path[k + 1].j * h}});
+    if (legs.empty()) legs.push_back({{xl, yb}, {xl, yt}});
+  }
   upstream_point up;
   up.x = xl;
   up.y = std::clamp(s.y, yb, yt);
@@ -155,7 +160,7 @@ upstream_point find_upstream(const panel_geometry& g, const Eigen::VectorXd& vs,
     auto at = [&](double t) { return vec2{L.a.x + t * (L.b.x - L.a.x), L.a.y + t * (L.b.y - L.a.y)}; };
     // Bracket on a coarse table, then bisect (psi increases along the path
     // where the flow enters the square).
-    constexpr int m = 64;
+    constexpr int m = 2;
     double t0 = 0.0, f0 = psi(at(0.0)) - target;
     for (int k = 1; k <= m; ++k) {
       const double t1 = double(k) / m, f1 = psi(at(t1)) - target;
@@ -222,11 +227,62 @@ std::string validate(const solve_case& c) {
   return {};
 }
 
+// The parts of a rotational solve that depend only on the airfoil and the
+// square (prepare_grid): the grid with its kernel tables and blocked nodes,
+// the panels' stream functions (and velocities) at the nodes, and the cells'
+// velocities at the control points.
+struct grid_parts {
+  domain d;
+  onset_field placeholder{uniform_flow{1.0}, std::nullopt, 0.0, 1.0};
+  std::optional<vorticity_grid> grid;  // bound to placeholder; solves rebind it
+  std::optional<stream_influence> si;
+  std::optional<field_influence> gi;
+  Eigen::MatrixXd cell_u, cell_v;
+};
+
 struct prepared_airfoil::impl {
   airfoil_nodes shape;
   panel_geometry g;
   std::optional<panel_system> sys;  // refers to g: impl never moves (held by unique_ptr)
+  std::unique_ptr<grid_parts> grid;  // from prepare_grid()
 };
+
+namespace {
+bool same_domain(const domain& a, const domain& b) {
+  return a.size == b.size && a.grid == b.grid && a.center.x == b.center.x && a.center.y == b.center.y;
+}
+constexpr std::size_t max_precomputed_stream = 2'000'000;  // grid nodes x panels (~32 MB)
+constexpr std::size_t max_precomputed_cells = 4'000'000;   // panels x grid nodes (~64 MB)
+
+void fill_cell_matrices(const vorticity_grid& grid, const panel_geometry& g, Eigen::MatrixXd& cu,
+                        Eigen::MatrixXd& cv) {
+  const int n = g.size();
+  const std::size_t g2 = grid.nodes().size();
+  cu.resize(n, static_cast<Eigen::Index>(g2));
+  cv.resize(n, static_cast<Eigen::Index>(g2));
+  for (std::size_t k = 0; k < g2; ++k)
+    for (int i = 0; i < n; ++i) {
+      const vec2 w = grid.blocked()[k] ? vec2{0.0, 0.0} : grid.unit_cell_velocity(k, g.control[i]);
+      cu(i, static_cast<Eigen::Index>(k)) = w.x;
+      cv(i, static_cast<Eigen::Index>(k)) = w.y;
+    }
+}
+}  // namespace
+
+void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field) {
+  if (!pa.ready() || d.grid < 5 || !(d.size > 0.0)) return;
+  auto gp = std::make_unique<grid_parts>();
+  gp->d = d;
+  const panel_geometry& g = pa.p_->g;
+  gp->grid.emplace(d, g, gp->placeholder);
+  const std::size_t g2 = gp->grid->nodes().size(), n = static_cast<std::size_t>(g.size());
+  if (g2 * n <= max_precomputed_stream) {
+    gp->si = point_stream_influence(g, gp->grid->nodes());
+    if (with_field) gp->gi = point_influence(g, gp->grid->nodes());
+  }
+  if (g2 * n <= max_precomputed_cells) fill_cell_matrices(*gp->grid, g, gp->cell_u, gp->cell_v);
+  pa.p_->grid = std::move(gp);
+}
 
 prepared_airfoil::prepared_airfoil() : p_(std::make_unique<impl>()) {}
 prepared_airfoil::~prepared_airfoil() = default;
@@ -314,6 +370,12 @@ std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<dou
 }
 
 solve_result solve(const prepared_airfoil& pa, const solve_case& c, const solve_control& control) {
+  const onset_field onset(c.onset, c.vertical_draft, c.alpha_deg * pi / 180.0, c.grid_domain.size);
+  return solve(pa, c, onset, control);
+}
+
+solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_model& onset,
+                   const solve_control& control) {
   solve_result r;
   if (!pa.ready()) {
     r.status = solve_status::bad_input;
@@ -326,27 +388,47 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const solve_
   const panel_system* sys = &*pa.p_->sys;
   const int n = g.size();
   const double alpha = c.alpha_deg * pi / 180.0;
-  const onset_field onset(c.onset, c.vertical_draft, alpha, c.grid_domain.size);
 
   std::vector<vec2> v0(n);
   for (int i = 0; i < n; ++i) v0[i] = onset.velocity(g.control[i]);
   const Eigen::VectorXd sigma = sys->solve_sources(v0);
 
   const bool rotational = !onset.constant_vorticity();
+  const grid_parts* parts =
+      pa.p_->grid && same_domain(pa.p_->grid->d, c.grid_domain) ? pa.p_->grid.get() : nullptr;
   std::optional<vorticity_grid> grid;
-  if (rotational || c.want_field) grid.emplace(c.grid_domain, g, onset);
+  if (rotational || c.want_field) {
+    if (parts)
+      grid.emplace(*parts->grid, onset);
+    else
+      grid.emplace(c.grid_domain, g, onset);
+  }
 
-  // Panel influence at the grid nodes: precomputed when it fits in ~64 MB.
+  // Panel influence at the grid nodes: precomputed (or prepared) when it fits.
   const std::size_t g2 = grid ? grid->nodes().size() : 0;
-  const bool precompute = grid && g2 * n <= 2'000'000;
-  std::optional<field_influence> gi;
-  std::optional<stream_influence> si;
+  const bool precompute = grid && g2 * n <= max_precomputed_stream;
+  std::optional<field_influence> gi_own;
+  std::optional<stream_influence> si_own;
+  const field_influence* gi = nullptr;
+  const stream_influence* si = nullptr;
   const vec2 interior = interior_point(g);
   std::vector<double> psi_fixed(g2, 0.0);  // onset + sources: the same every iteration
   if (grid) {
     if (precompute) {
-      if (c.want_field) gi = point_influence(g, grid->nodes());
-      si = point_stream_influence(g, grid->nodes());
+      if (parts && parts->si) {
+        si = &*parts->si;
+      } else {
+        si_own = point_stream_influence(g, grid->nodes());
+        si = &*si_own;
+      }
+      if (c.want_field) {
+        if (parts && parts->gi) {
+          gi = &*parts->gi;
+        } else {
+          gi_own = point_influence(g, grid->nodes());
+          gi = &*gi_own;
+        }
+      }
     }
     for (std::size_t k = 0; k < g2; ++k) {
       const vec2 p = grid->nodes()[k];
@@ -375,16 +457,16 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const solve_
   };
   // Velocity of unit cell vorticity at the control points (the area integral
   // of eq. 3.44 and its tangential form), precomputed when it fits.
-  Eigen::MatrixXd cell_u, cell_v;
-  if (rotational && g2 * n <= 4'000'000) {
-    cell_u.resize(n, static_cast<Eigen::Index>(g2));
-    cell_v.resize(n, static_cast<Eigen::Index>(g2));
-    for (std::size_t k = 0; k < g2; ++k)
-      for (int i = 0; i < n; ++i) {
-        const vec2 w = grid->blocked()[k] ? vec2{0.0, 0.0} : grid->unit_cell_velocity(k, g.control[i]);
-        cell_u(i, static_cast<Eigen::Index>(k)) = w.x;
-        cell_v(i, static_cast<Eigen::Index>(k)) = w.y;
-      }
+  Eigen::MatrixXd cell_u_own, cell_v_own;
+  const Eigen::MatrixXd* cell_u = &cell_u_own;
+  const Eigen::MatrixXd* cell_v = &cell_v_own;
+  if (rotational && g2 * n <= max_precomputed_cells) {
+    if (parts && parts->cell_u.size() > 0) {
+      cell_u = &parts->cell_u;
+      cell_v = &parts->cell_v;
+    } else {
+      fill_cell_matrices(*grid, g, cell_u_own, cell_v_own);
+    }
   }
 
   std::vector<double> u, v, psi, zeta_prime(g2, 0.0), zeta_used(g2, 0.0), zeta_next(g2, 0.0);
@@ -426,9 +508,9 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const solve_
     extra.clear();
     if (rotational && k > 1) {
       extra.resize(n);
-      if (cell_u.size() > 0) {
+      if (cell_u->size() > 0) {
         const Eigen::Map<const Eigen::VectorXd> z(zeta_used.data(), static_cast<Eigen::Index>(g2));
-        const Eigen::VectorXd eu = cell_u * z, ev = cell_v * z;
+        const Eigen::VectorXd eu = *cell_u * z, ev = *cell_v * z;
         for (int i = 0; i < n; ++i) extra[i] = {eu[i], ev[i]};
       } else {
         for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);

@@ -5,9 +5,14 @@
 //   BM_JetGrid/G                 G = 21 .. 161 (100 panels)
 //   BM_JetPanels/N               N = 50 .. 800 (41 x 41)
 //   BM_Polar100                  100 angles, uniform flow, 100 panels (issue 4 target <= 20 ms)
+//   BM_Crossing10x4              built-in microburst, 10 stations x 4 altitudes, rotational
+//                                station solves on the 50-chord square, 41 x 41, 100 panels
+//                                (issue 4 target <= 2 s end to end)
+//   BM_Crossing10x4Uniform       the same with the uniform-centre-wind model (Fig. 5.18)
 #include <benchmark/benchmark.h>
 
 #include "shearfoil/solver.hpp"
+#include "shearfoil/solver/flight.hpp"
 
 using namespace shearfoil::solver;
 
@@ -64,5 +69,28 @@ static void BM_Polar100(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Polar100)->Unit(benchmark::kMillisecond);
+
+// Issue 4's crossing: V_air 100 m/s, altitudes 250/750/1250/1750 ft, 10
+// stations across the downburst, alpha 5 deg.
+static void crossing(benchmark::State& state, station_model model) {
+  crossing_options o;
+  o.base.shape = joukowski{{-0.05, 0.05}, 0.5};
+  o.base.alpha_deg = 5.0;
+  o.base.grid_domain = {50.0, 41, {0.0, 0.0}};
+  o.airspeed = 100.0;
+  o.model = model;
+  for (int i = 0; i < 10; ++i) o.x.push_back(-2250.0 + 500.0 * i);
+  for (double ft : {250.0, 750.0, 1250.0, 1750.0}) o.altitudes.push_back(ft * metres_per_foot);
+  const wind_model wind = default_microburst();
+  for (auto _ : state) {
+    crossing_table t = solve_crossing(wind, o);
+    benchmark::DoNotOptimize(t.rows.back().cl_prime);
+  }
+  state.counters["stations"] = 40;
+}
+static void BM_Crossing10x4(benchmark::State& state) { crossing(state, station_model::rotational); }
+BENCHMARK(BM_Crossing10x4)->Unit(benchmark::kMillisecond);
+static void BM_Crossing10x4Uniform(benchmark::State& state) { crossing(state, station_model::uniform_center); }
+BENCHMARK(BM_Crossing10x4Uniform)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

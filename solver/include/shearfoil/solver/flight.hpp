@@ -30,18 +30,23 @@
 // model (for a grid whose cells are the square, as in the seed, those are grid
 // values); points outside the square use the clamped rule.
 //
-// The crossing sweep solves each station with the seed's Fig. 5.18
-// comparison model, the uniform wind at the square's centre: the relative
-// wind there, V_c = (a, b) in the path frame, gives a uniform onset of speed
-// q = |V_c| (in units of V_air) at the angle of attack alpha + theta,
-// theta = atan2(b, a) (a downdraft, b < 0, lowers the effective angle).
-// The solver's Cl, Cd, Cm are then referenced to the local speed q and
-// resolved normal/along the local wind. The primed coefficients are the
-// seed's, referenced to V_air and resolved normal to the flight path:
-//   Cl' = q^2 (Cl cos theta + Cd sin theta),  Cm' = q^2 Cm.
-// A true rotational station solve (the non-uniform onset over the square)
-// needs an onset the solver does not have yet; station_onset below is that
-// onset, and linear_center_case the closest analytic case that exists.
+// Station models (crossing_options::model):
+//  - rotational (the default, the seed's "with wind shear"): the relative wind
+//    over the whole square, body frame, normalised by V_air, is the onset
+//    (sampled_onset over station_onset::velocity, onset.hpp), solved with the
+//    rotational iteration; Cp is referenced to V_air, so the solve's
+//    coefficients resolved normal to the flight path are the primed ones,
+//    Cl' and Cm' (the seed's). The unprimed ones are referenced to the local
+//    speed q at the square's centre and resolved normal to the local wind
+//    there: Cl = (Cl' cos theta - Cd' sin theta) / q^2, Cm = Cm' / q^2.
+//  - uniform_center (Fig. 5.18, "without wind shear"): the uniform wind at the
+//    square's centre, V_c = (a, b) in the path frame, i.e. a uniform onset of
+//    speed q = |V_c| (units of V_air) at the angle of attack alpha + theta,
+//    theta = atan2(b, a) (a downdraft, b < 0, lowers the effective angle). The
+//    solver's Cl, Cd, Cm are then referenced to q and resolved normal/along the
+//    local wind, and Cl' = q^2 (Cl cos theta + Cd sin theta), Cm' = q^2 Cm.
+//  - linear_center: the centre's wind and its first derivatives as an
+//    analytic linear onset (linear_center_case), for checks.
 #pragma once
 
 #include <atomic>
@@ -116,6 +121,8 @@ solve_case linear_center_case(const solve_case& base, const station_onset& onset
 // ---------------------------------------------------------------- crossing
 
 enum class station_model {
+  rotational,      // the non-uniform onset over the whole square (station_onset),
+                   // solved with the rotational iteration: the seed's "w. shear"
   uniform_center,  // the uniform wind at the square's centre (Fig. 5.18, "w/o shear")
   linear_center,   // linear_center_case: the centre's wind and shear
 };
@@ -129,7 +136,10 @@ struct crossing_options {
   double airspeed = 100.0;                // m/s
   int direction = +1;
   interpolation rule = interpolation::bilinear;
-  station_model model = station_model::uniform_center;
+  station_model model = station_model::rotational;
+  // Keep each station's full solve_result (Cp, panels, and the grid field
+  // when base.want_field) in crossing_table::results.
+  bool keep_results = false;
   std::vector<double> x;          // m, stations along the path
   std::vector<double> altitudes;  // m, one pass per altitude
   // Called after each station with (stations done, total).
@@ -157,10 +167,13 @@ struct crossing_table {
                                            // canceled when stopped; ok otherwise (per-row
                                            // failures are in the rows)
   std::string message;
+  // With crossing_options::keep_results: one result per row, same order (a
+  // default result with the row's status for rows that were not solved).
+  std::vector<solve_result> results;
 };
 
-// The crossing with the station model of `o` (the uniform-centre-wind model
-// by default), one prepared airfoil for all stations. One failed station does
+// The crossing with the station model of `o` (the rotational model by
+// default), one prepared airfoil for all stations. One failed station does
 // not stop the others.
 crossing_table solve_crossing(const wind_model& model, const crossing_options& o);
 // solve_crossing with o.model = uniform_center.

@@ -49,7 +49,11 @@ class grid_convolver {
 
 class vorticity_grid {
  public:
-  vorticity_grid(const domain& d, const panel_geometry& g, const onset_field& onset);
+  // The onset must outlive the grid.
+  vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset);
+  // The same grid (nodes, blocked nodes, kernel tables: shared, not copied)
+  // with another onset: for many onsets over one airfoil and square.
+  vorticity_grid(const vorticity_grid& same_grid, const onset_model& onset);
 
   int n() const { return n_; }
   double h() const { return h_; }
@@ -75,16 +79,21 @@ class vorticity_grid {
   const std::vector<double>& onset_psi() const { return psi0_; }
 
   // New perturbation vorticity: each outside node takes the onset vorticity
-  // found on the inflow boundary at its own psi (VORFLD).
+  // found on the inflow boundary (inflow_boundary(), onset.hpp) at its own psi
+  // (VORFLD).
   std::vector<double> transport(const std::vector<double>& psi) const;
 
  private:
   int n_;
   double h_, x0_, y0_;
-  bool draft_down_, draft_up_;
-  std::vector<vec2> nodes_;
-  std::vector<unsigned char> blocked_;
-  onset_field onset_;
+  domain d_;
+  std::vector<int> inflow_;  // node indices of the inflow boundary, psi increasing
+  std::shared_ptr<const std::vector<vec2>> node_store_;
+  std::shared_ptr<const std::vector<unsigned char>> blocked_store_;
+  const std::vector<vec2>& nodes_;
+  const std::vector<unsigned char>& blocked_;
+  const onset_model* onset_;
+  void set_onset();
   std::vector<double> u0_, v0_, zeta0_, psi0_;
   std::shared_ptr<grid_convolver> conv_;  // kernels: 0 = u, 1 = v, 2 = psi of a unit cell
 };

@@ -16,6 +16,8 @@
 
 namespace shearfoil::solver {
 
+class onset_model;
+
 struct solve_control {
   // Called after each rotational iteration with (iteration, max |delta gamma|).
   std::function<void(int, double)> progress;
@@ -47,16 +49,33 @@ class prepared_airfoil {
   std::unique_ptr<impl> p_;
   bool ready_ = false;
   friend prepared_airfoil prepare(const solve_case&, solve_status&, std::string&);
-  friend solve_result solve(const prepared_airfoil&, const solve_case&, const solve_control&);
+  friend void prepare_grid(prepared_airfoil&, const domain&, bool);
+  friend solve_result solve(const prepared_airfoil&, const solve_case&, const onset_model&, const solve_control&);
 };
 
 // Prepares the airfoil of `c` (its shape, panels and control point); status is
 // ok, bad_input, bad_geometry or singular, with a message.
 prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string& message);
 
+// Also prepares the parts of a rotational solve that depend only on the airfoil
+// and the square d (the grid, its kernel tables, the panels' influence at the
+// nodes and the cells' at the control points: about 40% of a station solve),
+// for many rotational solves over the same square. Solves whose
+// c.grid_domain equals d use them; the results are the same bits as without.
+// with_field also prepares the panels' velocities at the nodes (want_field).
+void prepare_grid(prepared_airfoil& airfoil, const domain& d, bool with_field = false);
+
 // Solves `c` with an airfoil prepared from a case with the same shape, panels
 // and control point (the caller's responsibility).
 solve_result solve(const prepared_airfoil& airfoil, const solve_case& c, const solve_control& control = {});
+
+// Same with the onset given as a model (a station in a wind field: flight.hpp)
+// instead of c.onset and c.vertical_draft, which are ignored. The model is in
+// airfoil coordinates with the attitude already applied; c.alpha_deg still
+// says along which direction Cl and Cd are resolved (lift normal to
+// (cos alpha, sin alpha)). validate(c) is the caller's responsibility.
+solve_result solve(const prepared_airfoil& airfoil, const solve_case& c, const onset_model& onset,
+                   const solve_control& control = {});
 
 // An angle-of-attack polar: one factorisation, one result per angle (each as
 // solve() would give it). Progress reports (angles done, 0).
