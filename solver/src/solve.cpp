@@ -335,7 +335,9 @@ std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<dou
   std::vector<solve_result> out;
   solve_status st;
   std::string msg;
-  const prepared_airfoil pa = prepare(c, st, msg);
+  prepared_airfoil pa = prepare(c, st, msg);
+  if (st == solve_status::ok && (c.want_field || !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity()))
+    prepare_grid(pa, c.grid_domain, c.want_field);
   for (double a : alphas_deg) {
     if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
       solve_result r;
