@@ -278,3 +278,27 @@ TEST(RotationalStation, PreparedGridGivesTheSameBitsAsAFreshSolve) {
   d.grid_domain.size = 12.0;
   EXPECT_EQ(solve(pa, d).cl, solve(d).cl);
 }
+
+TEST(RotationalStation, StationLiftConvergesAsTheGridAndPanelsAreRefined) {
+  // One station low in the outflow (250 ft, 600 m before the centre), 5 deg.
+  const wind_model wind = default_microburst();
+  auto cl_prime = [&](int panels, int grid) {
+    crossing_options o;
+    o.base = cambered_joukowski(5.0);
+    o.base.panels.upper = o.base.panels.lower = panels / 2;
+    o.base.grid_domain = {50.0, grid, {0.0, 0.0}};
+    o.x = {-600.0};
+    o.altitudes = {250 * ft};
+    const crossing_table t = solve_crossing(wind, o);
+    EXPECT_EQ(t.rows[0].status, solve_status::ok) << t.rows[0].message;
+    return t.rows[0].cl_prime;
+  };
+  const double g21 = cl_prime(100, 21), g41 = cl_prime(100, 41), g81 = cl_prime(100, 81);
+  std::printf("  grid 21/41/81: Cl' %.5f %.5f %.5f\n", g21, g41, g81);
+  EXPECT_LT(std::abs(g81 - g41), 5e-4 * g81);
+  EXPECT_LT(std::abs(g41 - g21), 5e-4 * g81);
+  const double p50 = cl_prime(50, 41), p200 = cl_prime(200, 41), p400 = cl_prime(400, 41);
+  std::printf("  panels 50/100/200/400: Cl' %.5f %.5f %.5f %.5f\n", p50, g41, p200, p400);
+  EXPECT_LT(std::abs(p400 - p200), std::abs(p200 - g41) + 1e-4);
+  EXPECT_LT(std::abs(p400 - p200), 3e-3 * p400);
+}
