@@ -1,6 +1,8 @@
 // CSV and SVG renderings of a surface pressure distribution (see cp_output.hpp).
 #include "service/cp_output.hpp"
 
+#include "service/svg_text.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -10,37 +12,11 @@ namespace shearfoil::server {
 
 namespace {
 
-std::string shortest(double v) {
-  char buf[40];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string fixed(double v, int decimals) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s = buf;
-  if (!s.empty() && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
-  return s;
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        // Control characters other than tab/newline are not allowed in XML 1.0.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') out += ' ';
-        else out += c;
-    }
-  }
-  return out;
-}
+using svg::decimals_for;
+using svg::fixed;
+using svg::nice_step;
+using svg::shortest;
+using svg::xml_escape;
 
 bool read_curve(const nlohmann::json& j, surface_curve& out) {
   if (!j.is_object()) return false;
@@ -51,17 +27,6 @@ bool read_curve(const nlohmann::json& j, surface_curve& out) {
   }
   return out.x.size() == out.cp.size() && out.y.size() == out.cp.size();
 }
-
-// A "nice" tick step (1, 2 or 5 times a power of ten) for about `count` ticks.
-double nice_step(double range, int count) {
-  double raw = range / count;
-  double power = std::pow(10.0, std::floor(std::log10(raw)));
-  double f = raw / power;
-  double nice = f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10;
-  return nice * power;
-}
-
-int decimals_for(double step) { return std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9))); }
 
 }  // namespace
 

@@ -1,12 +1,15 @@
-// The routes of issue 3 on cpp-httplib (see http_api.hpp for the order of
-// checks). Handlers are small: parse and check the request, make one job-store
-// call, shape the answer. Representations:
-//   job     {id, status, priority, attempts, created_at, started_at?, finished_at?,
-//            cancel_requested, progress?{iteration, residual}, error?, summary?{cl, cd,
-//            cm_le, cm_c4, converged, iterations}, solve_ms?, links, case? (single GET)}
+// The routes of issues 3 and 4 on cpp-httplib (see http_api.hpp for the order
+// of checks). Handlers are small: parse and check the request, make one
+// job-store call, shape the answer. Representations:
+//   job     {id, kind, status, priority, attempts, created_at, started_at?, finished_at?,
+//            cancel_requested, progress?{iteration, residual} | {done, total, unit},
+//            error?, summary?{cl, cd, cm_le, cm_c4, converged, iterations} |
+//            {kind, rows, failed_rows, converged}, solve_ms?, links, case? (single GET)}
 //   created {id, status, links}
+//   wind field metadata and documents: see windfields.hpp
 #include "service/http_api.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -19,6 +22,8 @@
 #include "service/cp_output.hpp"
 #include "service/logging.hpp"
 #include "service/problem.hpp"
+#include "service/svg_plot.hpp"
+#include "service/windfields.hpp"
 
 namespace shearfoil::server {
 
@@ -86,8 +91,18 @@ void send_json(Response& res, int status, const nlohmann::json& j) {
   res.set_content(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "application/json");
 }
 
-nlohmann::json links_for(std::int64_t id) {
+// A job stored before kinds existed is a single case.
+bool is_sweep_kind(std::string_view kind) { return kind == "polar" || kind == "flight"; }
+
+nlohmann::json links_for(std::int64_t id, std::string_view kind) {
   const std::string self = "/v1/jobs/" + std::to_string(id);
+  if (is_sweep_kind(kind))
+    return {{"self", self},
+            {"result", self + "/result"},
+            {"table", self + "/table"},
+            {"table_csv", self + "/table?format=csv"},
+            {"plot_svg", self + "/plot.svg"},
+            {"cancel", self + "/cancel"}};
   return {{"self", self},
           {"result", self + "/result"},
           {"cp", self + "/cp"},
@@ -96,9 +111,12 @@ nlohmann::json links_for(std::int64_t id) {
           {"cancel", self + "/cancel"}};
 }
 
+std::string kind_of(const job_record& r) { return r.kind.empty() ? std::string("single") : r.kind; }
+
 nlohmann::json job_json(const job_record& r, bool with_case) {
   nlohmann::json j = {
       {"id", std::to_string(r.id)},
+      {"kind", kind_of(r)},
       {"status", to_string(r.status)},
       {"priority", r.priority},
       {"attempts", r.attempts},
@@ -108,23 +126,30 @@ nlohmann::json job_json(const job_record& r, bool with_case) {
   };
   if (r.started_ms) j["started_at"] = iso_time(*r.started_ms);
   if (r.finished_ms) j["finished_at"] = iso_time(*r.finished_ms);
-  if (r.progress_iteration) {
+  if (r.sweep && r.status == job_status::running) {
+    j["progress"] = {{"done", r.sweep->done}, {"total", r.sweep->total}, {"unit", r.sweep->unit}};
+  } else if (r.progress_iteration) {
     j["progress"] = {{"iteration", *r.progress_iteration}};
     if (r.progress_residual && *r.progress_residual >= 0) j["progress"]["residual"] = *r.progress_residual;
   }
   if (r.status == job_status::failed) j["error"] = r.error;
   if (!r.name.empty()) j["name"] = r.name;
-  if (r.summary) {
+  if (r.summary && r.summary->sweep) {
+    j["summary"] = {{"kind", kind_of(r)},
+                    {"rows", r.summary->rows},
+                    {"failed_rows", r.summary->failed_rows},
+                    {"converged", r.summary->converged}};
+  } else if (r.summary) {
     j["summary"] = {{"cl", r.summary->cl},       {"cd", r.summary->cd},
                     {"cm_le", r.summary->cm_le}, {"cm_c4", r.summary->cm_c4},
                     {"converged", r.summary->converged}, {"iterations", r.summary->iterations}};
   }
   if (r.solve_ms) j["solve_ms"] = *r.solve_ms;
-  j["links"] = links_for(r.id);
+  j["links"] = links_for(r.id, r.kind);
   if (with_case && !r.case_json.empty()) {
     auto c = nlohmann::json::parse(r.case_json, nullptr, false);
     if (!c.is_discarded()) {
-      if (j.contains("progress") && c.contains("iteration") && c["iteration"].is_object() &&
+      if (j.contains("progress") && j["progress"].contains("iteration") && c.contains("iteration") && c["iteration"].is_object() &&
           c["iteration"].contains("max"))
         j["progress"]["max_iterations"] = c["iteration"]["max"];
       j["case"] = std::move(c);
@@ -161,7 +186,8 @@ const char* content_type_for(std::string_view path) {
 
 enum class route {
   none, root, asset, healthz, readyz, metrics, openapi, schema_case, schema_result,
-  jobs, jobs_batch, job, job_result, job_cp, job_cp_svg, job_cancel
+  jobs, jobs_batch, job, job_result, job_cp, job_cp_svg, job_cancel, job_table, job_plot_svg,
+  windfields, windfield
 };
 
 struct matched {
@@ -181,6 +207,7 @@ matched match(const std::string& path) {
       {"/v1/schema/result", route::schema_result},
       {"/v1/jobs", route::jobs},
       {"/v1/jobs:batch", route::jobs_batch},
+      {"/v1/windfields", route::windfields},
   };
   if (path == "/") {
     m.which = route::root;
@@ -205,6 +232,16 @@ matched match(const std::string& path) {
     else if (tail == "/cp") m.which = route::job_cp;
     else if (tail == "/cp.svg") m.which = route::job_cp_svg;
     else if (tail == "/cancel") m.which = route::job_cancel;
+    else if (tail == "/table") m.which = route::job_table;
+    else if (tail == "/plot.svg") m.which = route::job_plot_svg;
+    return m;
+  }
+  static const std::string_view windfields_prefix = "/v1/windfields/";
+  if (path.starts_with(windfields_prefix)) {
+    std::string_view id = std::string_view(path).substr(windfields_prefix.size());
+    if (id.empty() || id.find('/') != std::string_view::npos) return m;
+    m.id_text = std::string(id);
+    m.which = route::windfield;
     return m;
   }
   if (path.starts_with("/v1/") || path.find("..") != std::string::npos) return m;
@@ -235,6 +272,10 @@ const char* template_of(route r) {
     case route::job_cp: return "/v1/jobs/{id}/cp";
     case route::job_cp_svg: return "/v1/jobs/{id}/cp.svg";
     case route::job_cancel: return "/v1/jobs/{id}/cancel";
+    case route::job_table: return "/v1/jobs/{id}/table";
+    case route::job_plot_svg: return "/v1/jobs/{id}/plot.svg";
+    case route::windfields: return "/v1/windfields";
+    case route::windfield: return "/v1/windfields/{id}";
   }
   return "unmatched";
 }
@@ -242,7 +283,8 @@ const char* template_of(route r) {
 // Methods a route answers, as for an Allow header (HEAD goes with GET).
 const char* allowed_methods(route r) {
   switch (r) {
-    case route::jobs: return "GET, HEAD, POST";
+    case route::jobs:
+    case route::windfields: return "GET, HEAD, POST";
     case route::job: return "GET, HEAD, DELETE";
     case route::jobs_batch:
     case route::job_cancel: return "POST";
@@ -339,6 +381,8 @@ class api {
         return serve_asset(res, "schema/result.schema.json", "application/schema+json");
       case route::jobs: return method == "POST" ? submit_one(req, res) : list_jobs(req, res);
       case route::jobs_batch: return submit_batch(req, res);
+      case route::windfields: return method == "POST" ? post_windfield(req, res) : list_windfields(req, res);
+      case route::windfield: return get_windfield(res, m.id_text);
       default: break;
     }
     // Routes under /v1/jobs/{id}.
@@ -353,6 +397,8 @@ class api {
       case route::job_cp: return get_cp(req, res, *id);
       case route::job_cp_svg: return get_cp_svg(res, *id);
       case route::job_cancel: return cancel_job(res, *id);
+      case route::job_table: return get_table(req, res, *id);
+      case route::job_plot_svg: return get_plot_svg(res, *id);
       default: break;
     }
     write_problem(res, {404, "not-found", "Not Found", "no resource at " + req.path});
@@ -436,11 +482,33 @@ class api {
     auto it = normalized.find("priority");
     return it != normalized.end() && it->is_number_integer() ? it->get<int>() : 0;
   }
-  static new_job job_of(const nlohmann::json& normalized) {
+  static new_job job_of(const parsed_case& parsed) {
+    const nlohmann::json& normalized = parsed.normalized;
     auto it = normalized.find("name");
     return {normalized.dump(), priority_of(normalized),
-            it != normalized.end() && it->is_string() ? it->get<std::string>() : std::string()};
+            it != normalized.end() && it->is_string() ? it->get<std::string>() : std::string(),
+            to_string(parsed.kind)};
   }
+
+  // Resolves stored wind-field ids for parse_case from the store, each id read
+  // once per request (a batch of cases on one 10 MB field reads it once);
+  // `bytes` accumulates the size of what was resolved.
+  struct request_resolver {
+    job_store& store;
+    std::map<std::string, std::optional<nlohmann::json>> seen;
+    std::size_t bytes = 0;
+    windfield_resolver get() {
+      return [this](const std::string& id) -> std::optional<nlohmann::json> {
+        auto it = seen.find(id);
+        if (it == seen.end()) {
+          std::size_t size = 0;
+          it = seen.emplace(id, store_resolver(store, &size)(id)).first;
+          bytes += size;
+        }
+        return it->second;
+      };
+    }
+  };
 
   bool query_priority(const Request& req, Response& res, std::optional<int>& priority) {
     if (!req.has_param("priority")) return true;
@@ -470,23 +538,19 @@ class api {
     return true;
   }
 
-  void validation_problem(Response& res, const std::vector<field_error>& errors, const std::string& what) {
+  void validation_problem(Response& res, const std::vector<field_error>& errors, const std::string& what,
+                          const char* title = "Invalid case") {
     nlohmann::json list = nlohmann::json::array();
     for (auto& e : errors) list.push_back({{"pointer", e.pointer}, {"message", e.message}});
     std::string detail = what + " has " + std::to_string(errors.size()) + " invalid field" +
                          (errors.size() == 1 ? "" : "s");
     if (!errors.empty()) detail += ": " + (errors[0].pointer.empty() ? std::string("(document)") : errors[0].pointer) +
                                    " " + errors[0].message;
-    write_problem(res, {422, "validation-error", "Invalid case", detail, {{"errors", list}}});
+    write_problem(res, {422, "validation-error", title, detail, {{"errors", list}}});
   }
 
-  nlohmann::json created_json(std::int64_t id, job_status status) {
-    return {{"id", std::to_string(id)}, {"status", to_string(status)}, {"links", links_for(id)}};
-  }
-
-  job_status current_status(std::int64_t id) {
-    auto r = c_.store.get(id);
-    return r ? r->status : job_status::canceled;
+  nlohmann::json created_json(std::int64_t id, job_status status, std::string_view kind) {
+    return {{"id", std::to_string(id)}, {"status", to_string(status)}, {"links", links_for(id, kind)}};
   }
 
   void submit_one(const Request& req, Response& res) {
@@ -499,20 +563,21 @@ class api {
     apply_query_priority(*doc, priority);
     const std::string digest = request_digest("job\n" + doc->dump());
 
-    parsed_case parsed = parse_case(*doc);
+    request_resolver fields{c_.store, {}, 0};
+    parsed_case parsed = parse_case(*doc, fields.get());
     if (!parsed.errors.empty() || !parsed.value) {
       auto errors = parsed.errors;
       if (errors.empty()) errors.push_back({"", "invalid case"});
       validation_problem(res, errors, "the case");
       return;
     }
-    const new_job job = job_of(parsed.normalized);
+    const new_job job = job_of(parsed);
     std::optional<idempotency> idem;
     if (key) idem = idempotency{*key, digest};
     auto out = c_.store.submit(std::span<const new_job>(&job, 1), idem);
     if (out.outcome == submit_outcome::created && c_.workers)
-      c_.workers->remember(out.ids.at(0), std::move(parsed), job.case_json.size());
-    respond_submitted(res, out, false);
+      c_.workers->remember(out.ids.at(0), std::move(parsed), job.case_json.size() + fields.bytes);
+    respond_submitted(res, out, std::span<const new_job>(&job, 1), false);
   }
 
   void submit_batch(const Request& req, Response& res) {
@@ -534,15 +599,20 @@ class api {
     }
     std::vector<new_job> jobs;
     std::vector<parsed_case> parsed_all;
+    std::vector<std::size_t> field_bytes;
     jobs.reserve(doc->size());
+    request_resolver fields{c_.store, {}, 0};
     for (std::size_t i = 0; i < doc->size(); ++i) {
       const std::string prefix = "/" + std::to_string(i);
-      parsed_case parsed = parse_case((*doc)[i]);
+      const std::size_t before = fields.bytes;
+      fields.seen.clear();  // each case "owns" the cost of the fields it holds
+      parsed_case parsed = parse_case((*doc)[i], fields.get());
       for (auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.message});
       if (parsed.errors.empty() && !parsed.value) errors.push_back({prefix, "invalid case"});
       if (errors.empty()) {
-        jobs.push_back(job_of(parsed.normalized));
+        jobs.push_back(job_of(parsed));
         parsed_all.push_back(std::move(parsed));
+        field_bytes.push_back(fields.bytes - before);
       }
     }
     if (!errors.empty()) {
@@ -554,11 +624,13 @@ class api {
     auto out = c_.store.submit(jobs, idem);
     if (out.outcome == submit_outcome::created && c_.workers)
       for (std::size_t i = 0; i < out.ids.size() && i < parsed_all.size(); ++i)
-        c_.workers->remember(out.ids[i], std::move(parsed_all[i]), jobs[i].case_json.size());
-    respond_submitted(res, out, true);
+        c_.workers->remember(out.ids[i], std::move(parsed_all[i]), jobs[i].case_json.size() + field_bytes[i]);
+    respond_submitted(res, out, jobs, true);
   }
 
-  void respond_submitted(Response& res, const submit_outcome& out, bool batch) {
+  // `jobs` are the submitted jobs in request order (their kinds label new
+  // jobs; a replay reads status and kind from the store).
+  void respond_submitted(Response& res, const submit_outcome& out, std::span<const new_job> jobs, bool batch) {
     if (out.outcome == submit_outcome::conflict) {
       write_problem(res, {409, "idempotency-conflict", "Idempotency-Key reused",
                           "this Idempotency-Key was used before with a different request body",
@@ -572,16 +644,20 @@ class api {
     const bool replay = out.outcome == submit_outcome::replayed;
     if (replay) res.set_header("Idempotent-Replayed", "true");
     else if (c_.workers) c_.workers->notify();
-    auto status_of = [&](std::int64_t id) { return replay ? current_status(id) : job_status::queued; };
+    auto created = [&](std::size_t i) {
+      const auto id = out.ids.at(i);
+      if (!replay) return created_json(id, job_status::queued, i < jobs.size() ? jobs[i].kind : std::string());
+      auto r = c_.store.get(id);
+      return created_json(id, r ? r->status : job_status::canceled, r ? r->kind : std::string());
+    };
     const int code = replay ? 200 : 202;
     if (!batch) {
-      const auto id = out.ids.at(0);
-      res.set_header("Location", "/v1/jobs/" + std::to_string(id));
-      send_json(res, code, created_json(id, status_of(id)));
+      res.set_header("Location", "/v1/jobs/" + std::to_string(out.ids.at(0)));
+      send_json(res, code, created(0));
       return;
     }
     nlohmann::json list = nlohmann::json::array();
-    for (auto id : out.ids) list.push_back(created_json(id, status_of(id)));
+    for (std::size_t i = 0; i < out.ids.size(); ++i) list.push_back(created(i));
     send_json(res, code, {{"jobs", list}});
   }
 
@@ -627,7 +703,8 @@ class api {
       not_found(res, id);
       return std::nullopt;
     }
-    if (record->status == job_status::succeeded) {
+    // A canceled sweep keeps the rows it finished (its result says "canceled").
+    if (record->status == job_status::succeeded || record->status == job_status::canceled) {
       if (auto text = c_.store.result(id)) return text;
     }
     if (!is_terminal(record->status)) res.set_header("Retry-After", "1");
@@ -758,6 +835,202 @@ class api {
     send_json(res, 200, body);
   }
 
+  // ---------------------------------------------------------------- sweeps
+
+  // The parsed result of a sweep job that has one (succeeded, or canceled
+  // with rows), or a 404 (unknown job, not a sweep) / 409 (no result yet).
+  std::optional<nlohmann::json> sweep_result(Response& res, std::int64_t id) {
+    auto record = c_.store.get(id);
+    if (!record) {
+      not_found(res, id);
+      return std::nullopt;
+    }
+    if (!is_sweep_kind(record->kind)) {
+      const std::string self = "/v1/jobs/" + std::to_string(id);
+      write_problem(res, {404, "not-a-sweep", "Not a sweep",
+                          "this job is a single case; its coefficients are in " + self + "/result",
+                          {{"kind", kind_of(*record)}, {"result", self + "/result"}}});
+      return std::nullopt;
+    }
+    auto text = finished_result(res, id);
+    if (!text) return std::nullopt;
+    auto result = nlohmann::json::parse(*text, nullptr, false);
+    if (!result.is_object() || !result.contains("table") || !result["table"].is_object()) {
+      write_problem(res, {500, "result-without-table", "Result has no table",
+                          "the stored result of job " + std::to_string(id) + " has no table"});
+      return std::nullopt;
+    }
+    return result;
+  }
+
+  // ?format=csv|json, or Accept: text/csv; false (with a 400) when invalid.
+  bool wants_csv(const Request& req, Response& res, bool& csv) {
+    csv = req.get_header_value("Accept").find("text/csv") != std::string::npos;
+    if (!req.has_param("format")) return true;
+    const std::string f = req.get_param_value("format");
+    if (f == "csv" || f == "json") {
+      csv = f == "csv";
+      return true;
+    }
+    write_problem(res, {400, "invalid-parameter", "Invalid query parameter", "format must be csv or json",
+                        {{"errors", {{{"parameter", "format"}, {"message", "must be csv or json"}}}}}});
+    return false;
+  }
+
+  void get_table(const Request& req, Response& res, std::int64_t id) {
+    bool csv = false;
+    if (!wants_csv(req, res, csv)) return;
+    auto result = sweep_result(res, id);
+    if (!result) return;
+    const nlohmann::json& table = (*result)["table"];
+    res.set_header("Vary", "Accept");
+    if (csv) {
+      res.status = 200;
+      res.set_header("Content-Disposition", "attachment; filename=\"job-" + std::to_string(id) + ".csv\"");
+      res.set_content(table_to_csv(table), "text/csv; charset=utf-8");
+      return;
+    }
+    nlohmann::json body = table;
+    body["id"] = std::to_string(id);
+    body["kind"] = result->value("kind", std::string());
+    body["status"] = result->value("status", std::string("ok"));
+    send_json(res, 200, body);
+  }
+
+  void get_plot_svg(Response& res, std::int64_t id) {
+    auto result = sweep_result(res, id);
+    if (!result) return;
+    std::string why;
+    auto figure = sweep_figure(*result, "job " + std::to_string(id), &why);
+    if (!figure) {
+      write_problem(res, {500, "result-without-table", "Result cannot be plotted",
+                          "the stored result of job " + std::to_string(id) + " cannot be plotted: " + why});
+      return;
+    }
+    res.status = 200;
+    res.set_content(render_plot_svg(*figure), "image/svg+xml");
+  }
+
+  // ---------------------------------------------------------------- wind fields
+
+  // The media type of the request without parameters, lower case ("" when absent).
+  static std::string media_type(const Request& req) {
+    std::string t = req.get_header_value("Content-Type");
+    if (auto semi = t.find(';'); semi != std::string::npos) t.erase(semi);
+    while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.pop_back();
+    std::size_t start = t.find_first_not_of(" \t");
+    t = start == std::string::npos ? std::string() : t.substr(start);
+    for (auto& ch : t) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return t;
+  }
+
+  // Why a CSV body is not text at all (empty, NUL bytes, invalid UTF-8, an
+  // unterminated quoted field), answered 400; everything the body says about
+  // the grid is the contract's to judge (422).
+  static std::optional<std::string> csv_syntax_error(std::string_view text) {
+    if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) return "the body is empty";
+    std::size_t line = 1;
+    bool quoted = false;
+    std::size_t quote_line = 0;
+    for (std::size_t i = 0; i < text.size();) {
+      const auto c = static_cast<unsigned char>(text[i]);
+      if (c == 0) return "line " + std::to_string(line) + ": a NUL byte (not a text file?)";
+      if (c < 0x80) {
+        if (c == '\n') ++line;
+        if (c == '"') {
+          quoted = !quoted;  // a doubled quote toggles twice
+          quote_line = line;
+        }
+        ++i;
+        continue;
+      }
+      // One UTF-8 sequence: lead byte, then 1..3 continuation bytes.
+      const int extra = (c & 0xE0) == 0xC0 ? 1 : (c & 0xF0) == 0xE0 ? 2 : (c & 0xF8) == 0xF0 ? 3 : -1;
+      bool ok = extra > 0 && c != 0xC0 && c != 0xC1 && c <= 0xF4;
+      for (int k = 1; ok && k <= extra; ++k)
+        ok = i + k < text.size() && (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
+      if (!ok) return "line " + std::to_string(line) + ": not UTF-8 text";
+      i += static_cast<std::size_t>(extra) + 1;
+    }
+    if (quoted) return "line " + std::to_string(quote_line) + ": a quoted field is not closed";
+    return std::nullopt;
+  }
+
+  void post_windfield(const Request& req, Response& res) {
+    const std::string type = media_type(req);
+    parsed_windfield parsed;
+    if (type.empty() || type == "application/json" || type.ends_with("+json")) {
+      auto doc = parse_body(req, res);
+      if (!doc) return;
+      parsed = parse_windfield(*doc);
+    } else if (type == "text/csv" || type == "application/csv") {
+      if (auto why = csv_syntax_error(req.body)) {
+        write_problem(res, {400, "malformed-csv", "Malformed CSV", "the body is not CSV text: " + *why,
+                            {{"errors", {{{"pointer", "/csv"}, {"message", *why}}}}}});
+        return;
+      }
+      auto param = [&](const char* name) { return req.has_param(name) ? req.get_param_value(name) : std::string(); };
+      parsed = windfield_from_csv(req.body, param("length"), param("speed"), param("name"));
+    } else {
+      write_problem(res, {415, "unsupported-media-type", "Unsupported Media Type",
+                          "send a wind field as application/json or text/csv" +
+                              (type.empty() ? std::string() : ", not " + type)});
+      return;
+    }
+    if (!parsed.errors.empty() || parsed.normalized.is_null()) {
+      auto errors = parsed.errors;
+      if (errors.empty()) errors.push_back({"", "invalid wind field"});
+      validation_problem(res, errors, "the wind field", "Invalid wind field");
+      return;
+    }
+    auto meta = windfield_meta_of(parsed.normalized);
+    if (!meta) {
+      write_problem(res, {500, "internal-error", "Internal error", "the normalized wind field lacks its grid"});
+      return;
+    }
+    for (const char* added : {"id", "created_at", "links"}) parsed.normalized.erase(added);
+    const auto stored = c_.store.insert_windfield(
+        *meta, parsed.normalized.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    res.set_header("Location", "/v1/windfields/" + windfield_id_text(stored.id));
+    send_json(res, 201, windfield_meta_json(stored));
+  }
+
+  void list_windfields(const Request& req, Response& res) {
+    auto bad = [&](const char* param, const std::string& message) {
+      write_problem(res, {400, "invalid-parameter", "Invalid query parameter", std::string(param) + " " + message,
+                          {{"errors", {{{"parameter", param}, {"message", message}}}}}});
+    };
+    int limit = 50, offset = 0;
+    if (req.has_param("limit")) {
+      auto v = to_integer(req.get_param_value("limit"));
+      if (!v || *v < 1 || *v > 200) return bad("limit", "must be an integer 1..200");
+      limit = static_cast<int>(*v);
+    }
+    if (req.has_param("offset")) {
+      auto v = to_integer(req.get_param_value("offset"));
+      if (!v || *v < 0 || *v > 1000000000) return bad("offset", "must be an integer 0..1000000000");
+      offset = static_cast<int>(*v);
+    }
+    auto page = c_.store.list_windfields(limit, offset);
+    nlohmann::json items = nlohmann::json::array();
+    for (auto& m : page.items) items.push_back(windfield_meta_json(m));
+    nlohmann::json body = {{"items", std::move(items)}, {"total", page.total}, {"limit", limit}, {"offset", offset}};
+    if (offset + static_cast<std::int64_t>(page.items.size()) < page.total) body["next_offset"] = offset + limit;
+    send_json(res, 200, body);
+  }
+
+  void get_windfield(Response& res, const std::string& id_text) {
+    auto id = parse_windfield_id(id_text);
+    auto record = id ? c_.store.get_windfield(*id, true) : std::nullopt;
+    if (!record) {
+      write_problem(res, {404, "windfield-not-found", "Wind field not found",
+                          "no wind field with id '" + id_text + "'"});
+      return;
+    }
+    res.status = 200;
+    res.set_content(windfield_document_text(*record), "application/json");
+  }
+
   // ---------------------------------------------------------------- change
 
   void cancel_job(Response& res, std::int64_t id) {
@@ -877,13 +1150,30 @@ void install_api(httplib::Server& server, api_context ctx) {
   // application/x-www-form-urlencoded body (what `curl -d` sends) as form
   // fields and refuse it above 8 KiB with 413: a case is JSON whatever the
   // client calls it. The --max-body limit still applies.
-  const std::size_t post_limit = ctx.config.max_body;
-  server.Post(".*", [handler, post_limit](const Request& req, Response& res, const httplib::ContentReader& reader) {
+  // Wind fields have a limit of their own (max_windfield_body, 16 MiB).
+  const std::size_t body_limit = ctx.config.max_body;
+  const std::size_t field_limit = ctx.config.max_windfield_body;
+  server.Post(".*", [handler, body_limit, field_limit](const Request& req, Response& res,
+                                                       const httplib::ContentReader& reader) {
+    const bool field = match(req.path).which == route::windfields;
+    const std::size_t post_limit = field ? field_limit : body_limit;
     if (req.is_multipart_form_data()) {
       res.set_header("Connection", "close");  // the body is left unread
       write_problem(res, {415, "unsupported-media-type", "Unsupported Media Type",
-                          "send the case as application/json, not as multipart/form-data"});
+                          field ? "send a wind field as application/json or text/csv, not as multipart/form-data"
+                                : "send the case as application/json, not as multipart/form-data"});
       return;
+    }
+    // A declared length over the limit is refused before reading (httplib's
+    // own limit is the larger of the two).
+    if (req.has_header("Content-Length")) {
+      auto declared = to_integer(req.get_header_value("Content-Length"));
+      if (declared && *declared > 0 && static_cast<unsigned long long>(*declared) > post_limit) {
+        res.set_header("Connection", "close");
+        write_problem(res, {413, "body-too-large", "Content Too Large",
+                            "the request body is larger than " + std::to_string(post_limit) + " bytes"});
+        return;
+      }
     }
     Request full = req;
     bool too_large = false;
@@ -913,7 +1203,7 @@ void install_api(httplib::Server& server, api_context ctx) {
 
   // Answers httplib produces itself (unparsable request, body too large, ...)
   // arrive here with an empty body; ours already carry a problem document.
-  const std::size_t max_body = ctx.config.max_body;
+  const std::size_t max_body = std::max(ctx.config.max_body, ctx.config.max_windfield_body);
   server.set_error_handler(httplib::Server::HandlerWithResponse(
       [max_body](const Request&, Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;

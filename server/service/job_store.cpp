@@ -4,12 +4,14 @@
 // document) last, so that listing and claiming never walk its overflow pages;
 // `results` holds one row per succeeded job (its primary key makes a second
 // result for the same job impossible); `idempotency` maps an Idempotency-Key
-// to the jobs it created. Indexes: a partial index over queued jobs in claim
+// to the jobs it created; `windfields` holds the stored wind fields (small
+// metadata columns first, the document last). Indexes: a partial index over queued jobs in claim
 // order, and (status, id) for filtered listings and counts.
 #include "service/job_store.hpp"
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <unordered_map>
@@ -19,7 +21,9 @@ namespace shearfoil::server {
 
 namespace {
 
-constexpr int schema_version = 1;
+// 1: jobs, results, idempotency, meta. 2: jobs.kind and the sweep columns
+// (rows, failed_rows, progress_done/total/unit), the windfields table.
+constexpr int schema_version = 2;
 
 const char* const schema_sql = R"sql(
 CREATE TABLE IF NOT EXISTS jobs (
@@ -40,6 +44,12 @@ CREATE TABLE IF NOT EXISTS jobs (
   solve_ms           REAL,
   error              TEXT,
   name               TEXT,
+  kind               TEXT,
+  rows               INTEGER,
+  failed_rows        INTEGER,
+  progress_done      INTEGER,
+  progress_total     INTEGER,
+  progress_unit      TEXT,
   case_json          TEXT    NOT NULL
 );
 CREATE INDEX IF NOT EXISTS jobs_queue ON jobs (priority DESC, id) WHERE status = 'queued';
@@ -55,13 +65,36 @@ CREATE TABLE IF NOT EXISTS idempotency (
   created_ms   INTEGER NOT NULL
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS windfields (
+  id            INTEGER PRIMARY KEY AUTOINCREMENT,
+  created_ms    INTEGER NOT NULL,
+  name          TEXT    NOT NULL DEFAULT '',
+  length_unit   TEXT    NOT NULL,
+  speed_unit    TEXT    NOT NULL,
+  nx            INTEGER NOT NULL,
+  nz            INTEGER NOT NULL,
+  x0 REAL NOT NULL, z0 REAL NOT NULL, dx REAL NOT NULL, dz REAL NOT NULL,
+  document_json TEXT    NOT NULL
+);
 )sql";
+
+// Columns of `jobs` added after version 1, for upgrading older files (they are
+// appended there; new files have them before case_json).
+const std::pair<const char*, const char*> added_job_columns[] = {
+    {"name", "TEXT"},          {"kind", "TEXT"},           {"rows", "INTEGER"},
+    {"failed_rows", "INTEGER"}, {"progress_done", "INTEGER"}, {"progress_total", "INTEGER"},
+    {"progress_unit", "TEXT"},
+};
+
+#define WINDFIELD_COLUMNS "id, created_ms, name, length_unit, speed_unit, nx, nz, x0, z0, dx, dz"
+
 
 // Columns read into a job_record, in this order, by read_record().
 #define JOB_COLUMNS                                                                     \
   "id, status, priority, attempts, created_ms, updated_ms, started_ms, finished_ms, "   \
   "cancel_requested, progress_iteration, progress_residual, cl, cd, cm_le, cm_c4, "     \
-  "converged, iterations, solve_ms, error, name"
+  "converged, iterations, solve_ms, error, name, kind, rows, failed_rows, "              \
+  "progress_done, progress_total, progress_unit"
 
 [[noreturn]] void throw_sqlite(sqlite3* db, int rc, std::string_view what) {
   std::string message(what);
@@ -176,12 +209,37 @@ job_record read_record(const statement& s, bool with_case) {
     m.converged = s.i32(15) != 0;
     m.iterations = s.i32(16);
     r.summary = m;
+  } else if (!s.is_null(21)) {
+    result_summary m;
+    m.sweep = true;
+    m.converged = s.i32(15) != 0;
+    m.rows = s.i32(21);
+    m.failed_rows = s.i32(22);
+    r.summary = m;
   }
   if (!s.is_null(17)) r.solve_ms = s.f64(17);
   r.error = s.text(18);
   r.name = s.text(19);
-  if (with_case) r.case_json = s.text(20);
+  r.kind = s.text(20);
+  if (!s.is_null(23)) r.sweep = sweep_progress{s.i32(23), s.i32(24), s.text(25)};
+  if (with_case) r.case_json = s.text(26);
   return r;
+}
+
+windfield_meta read_windfield(const statement& s) {
+  windfield_meta m;
+  m.id = s.i64(0);
+  m.created_ms = s.i64(1);
+  m.name = s.text(2);
+  m.length_unit = s.text(3);
+  m.speed_unit = s.text(4);
+  m.nx = s.i32(5);
+  m.nz = s.i32(6);
+  m.x0 = s.f64(7);
+  m.z0 = s.f64(8);
+  m.dx = s.f64(9);
+  m.dz = s.f64(10);
+  return m;
 }
 
 std::string ids_to_text(const std::vector<std::int64_t>& ids) {
@@ -323,15 +381,17 @@ job_store::job_store(store_options options) : options_(std::move(options)) {
     if (version > schema_version)
       throw store_error(SQLITE_MISMATCH, "database " + options_.path + " has schema version " +
                                              std::to_string(version) + ", newer than this program's");
+    // CREATE ... IF NOT EXISTS adds what an older file lacks (the windfields
+    // table of version 2); its missing jobs columns are appended.
     c->exec(schema_sql);
-    // Files made by the first build of this store lack jobs.name (appended
-    // here; new files have it before case_json).
-    bool has_name = false;
+    std::vector<std::string> have;
     {
       auto cols = c->prepare("SELECT name FROM pragma_table_info('jobs')");
-      while (cols.step()) has_name = has_name || cols.text(0) == "name";
+      while (cols.step()) have.push_back(cols.text(0));
     }
-    if (!has_name) c->exec("ALTER TABLE jobs ADD COLUMN name TEXT");
+    for (auto [column, type] : added_job_columns)
+      if (std::find(have.begin(), have.end(), column) == have.end())
+        c->exec((std::string("ALTER TABLE jobs ADD COLUMN ") + column + " " + type).c_str());
     c->exec(("PRAGMA user_version=" + std::to_string(schema_version)).c_str());
     c->exec("COMMIT");
   } catch (...) {
@@ -364,12 +424,14 @@ submit_outcome job_store::submit(std::span<const new_job> jobs, const std::optio
       }
     }
     auto ins = c.prepare(
-        "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json, name) "
-        "VALUES ('queued', ?1, ?2, ?2, ?3, ?4)");
+        "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json, name, kind) "
+        "VALUES ('queued', ?1, ?2, ?2, ?3, ?4, ?5)");
     for (const auto& j : jobs) {
       ins.bind(1, j.priority).bind(2, now).bind(3, j.case_json);
       if (j.name.empty()) ins.bind_null(4);
       else ins.bind(4, j.name);
+      if (j.kind.empty()) ins.bind_null(5);
+      else ins.bind(5, j.kind);
       ins.run();
       out.ids.push_back(sqlite3_last_insert_rowid(c.db));
       ins.reset();
@@ -395,7 +457,8 @@ std::optional<claimed_job> job_store::claim(std::string_view owner, std::int64_t
     auto s = c.prepare(
         "UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
         "started_ms = ?3, updated_ms = ?3, attempts = attempts + 1, "
-        "progress_iteration = NULL, progress_residual = NULL "
+        "progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
+        "progress_total = NULL, progress_unit = NULL "
         "WHERE id = (SELECT id FROM jobs INDEXED BY jobs_queue WHERE status = 'queued' "
         "            ORDER BY priority DESC, id LIMIT 1) "
         "RETURNING id, case_json, attempts");
@@ -430,22 +493,53 @@ bool job_store::record_progress(std::int64_t id, std::string_view owner, int ite
   });
 }
 
+bool job_store::record_sweep_progress(std::int64_t id, std::string_view owner, const sweep_progress& p) {
+  const auto now = now_ms();
+  return write("progress", [&](connection& c) {
+    auto s = c.prepare(
+        "UPDATE jobs SET progress_done = ?3, progress_total = ?4, progress_unit = ?5, updated_ms = ?6 "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+    s.bind(1, id).bind(2, owner).bind(3, p.done).bind(4, p.total).bind(5, p.unit).bind(6, now);
+    return s.run() == 1;
+  });
+}
+
+namespace {
+// Finishes a job under its lease with its result row, in the caller's
+// transaction: the status (succeeded, or canceled for a sweep that keeps its
+// rows), the summary columns (coefficients NULL for a sweep, rows NULL for a
+// single case). Returns false when `owner` does not hold the lease.
+bool finish_with_result(job_store::connection& c, std::int64_t id, std::string_view owner, std::int64_t now,
+                        std::string_view status, const std::string& result_json, const result_summary& m,
+                        std::optional<double> solve_ms) {
+  auto s = c.prepare(
+      "UPDATE jobs SET status = ?11, finished_ms = ?3, updated_ms = ?3, "
+      "lease_owner = NULL, lease_expires_ms = NULL, cl = ?4, cd = ?5, cm_le = ?6, cm_c4 = ?7, "
+      "converged = ?8, iterations = ?9, solve_ms = ?10, error = NULL, rows = ?12, failed_rows = ?13 "
+      "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+  s.bind(1, id).bind(2, owner).bind(3, now).bind(8, m.converged ? 1 : 0).bind(11, status);
+  if (m.sweep) {
+    for (int i : {4, 5, 6, 7, 9}) s.bind_null(i);
+    s.bind(12, m.rows).bind(13, m.failed_rows);
+  } else {
+    s.bind(4, m.cl).bind(5, m.cd).bind(6, m.cm_le).bind(7, m.cm_c4).bind(9, m.iterations);
+    s.bind_null(12).bind_null(13);
+  }
+  if (solve_ms) s.bind(10, *solve_ms);
+  else s.bind_null(10);
+  if (s.run() != 1) return false;
+  auto r = c.prepare("INSERT INTO results (job_id, result_json) VALUES (?1, ?2)");
+  r.bind(1, id).bind(2, result_json);
+  r.run();
+  return true;
+}
+}  // namespace
+
 bool job_store::complete(std::int64_t id, std::string_view owner, const std::string& result_json,
                          const result_summary& m, double solve_ms) {
   const auto now = now_ms();
   return write("complete", [&](connection& c) {
-    auto s = c.prepare(
-        "UPDATE jobs SET status = 'succeeded', finished_ms = ?3, updated_ms = ?3, "
-        "lease_owner = NULL, lease_expires_ms = NULL, cl = ?4, cd = ?5, cm_le = ?6, cm_c4 = ?7, "
-        "converged = ?8, iterations = ?9, solve_ms = ?10, error = NULL "
-        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
-    s.bind(1, id).bind(2, owner).bind(3, now).bind(4, m.cl).bind(5, m.cd).bind(6, m.cm_le);
-    s.bind(7, m.cm_c4).bind(8, m.converged ? 1 : 0).bind(9, m.iterations).bind(10, solve_ms);
-    if (s.run() != 1) return false;
-    auto r = c.prepare("INSERT INTO results (job_id, result_json) VALUES (?1, ?2)");
-    r.bind(1, id).bind(2, result_json);
-    r.run();
-    return true;
+    return finish_with_result(c, id, owner, now, "succeeded", result_json, m, solve_ms);
   });
 }
 
@@ -461,9 +555,11 @@ bool job_store::fail(std::int64_t id, std::string_view owner, const std::string&
   });
 }
 
-bool job_store::finish_canceled(std::int64_t id, std::string_view owner) {
+bool job_store::finish_canceled(std::int64_t id, std::string_view owner,
+                                const std::optional<std::string>& partial_result, const result_summary& m) {
   const auto now = now_ms();
   return write("finish_canceled", [&](connection& c) {
+    if (partial_result) return finish_with_result(c, id, owner, now, "canceled", *partial_result, m, std::nullopt);
     auto s = c.prepare(
         "UPDATE jobs SET status = 'canceled', finished_ms = ?3, updated_ms = ?3, "
         "lease_owner = NULL, lease_expires_ms = NULL "
@@ -479,7 +575,8 @@ bool job_store::release(std::int64_t id, std::string_view owner) {
     auto s = c.prepare(
         "UPDATE jobs SET status = 'queued', updated_ms = ?3, started_ms = NULL, "
         "attempts = max(attempts - 1, 0), lease_owner = NULL, lease_expires_ms = NULL, "
-        "progress_iteration = NULL, progress_residual = NULL "
+        "progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
+        "progress_total = NULL, progress_unit = NULL "
         "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
     s.bind(1, id).bind(2, owner).bind(3, now);
     return s.run() == 1;
@@ -500,7 +597,8 @@ const char* const recover_sql =
     "  finished_ms = CASE WHEN cancel_requested OR attempts >= ?1 THEN ?2 ELSE NULL END, "
     "  started_ms = CASE WHEN cancel_requested OR attempts >= ?1 THEN started_ms ELSE NULL END, "
     "  updated_ms = ?2, lease_owner = NULL, lease_expires_ms = NULL, "
-    "  progress_iteration = NULL, progress_residual = NULL "
+    "  progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
+    "  progress_total = NULL, progress_unit = NULL "
     "WHERE status = 'running' AND (?3 = 0 OR lease_expires_ms < ?2)";
 }  // namespace
 
@@ -635,6 +733,48 @@ std::map<job_status, std::int64_t> job_store::counts() {
   while (s.step())
     if (auto st = parse_job_status(s.text(0))) out[*st] = s.i64(1);
   return out;
+}
+
+// ------------------------------------------------------------- wind fields
+
+windfield_meta job_store::insert_windfield(const windfield_meta& meta, const std::string& document_json) {
+  const auto now = now_ms();
+  return write("windfield_insert", [&](connection& c) {
+    auto s = c.prepare(
+        "INSERT INTO windfields (created_ms, name, length_unit, speed_unit, nx, nz, x0, z0, dx, dz, "
+        "document_json) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+    s.bind(1, now).bind(2, meta.name).bind(3, meta.length_unit).bind(4, meta.speed_unit);
+    s.bind(5, meta.nx).bind(6, meta.nz).bind(7, meta.x0).bind(8, meta.z0).bind(9, meta.dx).bind(10, meta.dz);
+    s.bind(11, document_json);
+    s.run();
+    windfield_meta stored = meta;
+    stored.id = sqlite3_last_insert_rowid(c.db);
+    stored.created_ms = now;
+    return stored;
+  });
+}
+
+std::optional<windfield_record> job_store::get_windfield(std::int64_t id, bool with_document) {
+  auto c = borrow();
+  auto s = with_document ? c->prepare("SELECT " WINDFIELD_COLUMNS ", document_json FROM windfields WHERE id = ?1")
+                         : c->prepare("SELECT " WINDFIELD_COLUMNS " FROM windfields WHERE id = ?1");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  windfield_record r{read_windfield(s), {}};
+  if (with_document) r.document_json = s.text(11);
+  return r;
+}
+
+windfield_page job_store::list_windfields(int limit, int offset) {
+  auto c = borrow();
+  windfield_page page;
+  auto s = c->prepare("SELECT " WINDFIELD_COLUMNS " FROM windfields ORDER BY id DESC LIMIT ?1 OFFSET ?2");
+  s.bind(1, limit).bind(2, offset);
+  while (s.step()) page.items.push_back(read_windfield(s));
+  s.reset();
+  auto n = c->prepare("SELECT count(*) FROM windfields");
+  if (n.step()) page.total = n.i64(0);
+  return page;
 }
 
 void job_store::probe_writable() {

@@ -57,11 +57,21 @@ class store_error : public std::runtime_error {
 };
 
 // The coefficients of a succeeded job, kept beside the result so that a job
-// listing can show them without reading the result document.
+// listing can show them without reading the result document. A sweep (polar
+// or flight) has a table instead: its row counts are kept, the coefficients
+// are not (stored as NULL).
 struct result_summary {
   double cl = 0, cd = 0, cm_le = 0, cm_c4 = 0;
   bool converged = true;
   int iterations = 0;
+  bool sweep = false;            // rows/failed_rows are meaningful, cl..cm_c4 are not
+  int rows = 0, failed_rows = 0;
+};
+
+// How far a running sweep is: `done` of `total` stations or angles.
+struct sweep_progress {
+  int done = 0, total = 0;
+  std::string unit;  // "stations" | "angles"
 };
 
 struct job_record {
@@ -76,7 +86,10 @@ struct job_record {
   std::optional<double> progress_residual;
   std::string error;                      // non-empty for failed jobs
   std::string name;                       // the case's optional "name"
-  std::optional<result_summary> summary;  // succeeded jobs
+  std::string kind;                       // "single" | "station" | "polar" | "flight"; empty
+                                          // for jobs stored before kinds existed (single)
+  std::optional<sweep_progress> sweep;    // progress of a running sweep
+  std::optional<result_summary> summary;  // succeeded jobs (and canceled sweeps with rows)
   std::optional<double> solve_ms;         // wall time of the solve, succeeded jobs
   std::string case_json;                  // only when asked for (get(..., true))
 };
@@ -85,6 +98,7 @@ struct new_job {
   std::string case_json;  // the normalised case document
   int priority = 0;       // higher runs first; ties run oldest first
   std::string name;       // the case's "name", shown in listings
+  std::string kind = {};  // the case's kind (see job_record::kind)
 };
 
 // Idempotency-Key of a submission and a digest of the request it came with.
@@ -107,6 +121,25 @@ struct claimed_job {
 struct job_page {
   std::vector<job_record> jobs;           // newest first
   std::optional<std::int64_t> next_before;  // pass as `before` for the next page
+};
+
+struct windfield_meta {
+  std::int64_t id = 0;
+  std::string name;
+  std::string length_unit = "m", speed_unit = "m/s";
+  int nx = 0, nz = 0;
+  double x0 = 0, z0 = 0, dx = 0, dz = 0;  // in length_unit
+  std::int64_t created_ms = 0;
+};
+
+struct windfield_record {
+  windfield_meta meta;
+  std::string document_json;  // only when asked for
+};
+
+struct windfield_page {
+  std::vector<windfield_meta> items;  // newest first
+  std::int64_t total = 0;             // fields stored in all
 };
 
 enum class cancel_outcome { not_found, canceled, requested, already_canceled, finished };
@@ -151,10 +184,15 @@ class job_store {
   // requeued, canceled or deleted meanwhile).
   bool renew_lease(std::int64_t id, std::string_view owner, std::int64_t lease_ms);
   bool record_progress(std::int64_t id, std::string_view owner, int iteration, double residual);
+  bool record_sweep_progress(std::int64_t id, std::string_view owner, const sweep_progress& progress);
   bool complete(std::int64_t id, std::string_view owner, const std::string& result_json,
                 const result_summary& summary, double solve_ms);
   bool fail(std::int64_t id, std::string_view owner, const std::string& error);
-  bool finish_canceled(std::int64_t id, std::string_view owner);
+  // Ends the job canceled. A sweep canceled between stations keeps the rows it
+  // has: pass its partial result and summary, stored as a succeeded job's are.
+  bool finish_canceled(std::int64_t id, std::string_view owner,
+                       const std::optional<std::string>& partial_result = std::nullopt,
+                       const result_summary& summary = {});
   // Puts a running job back in the queue (shutdown); the attempt it used is
   // given back, since the job itself did nothing wrong.
   bool release(std::int64_t id, std::string_view owner);
@@ -175,6 +213,15 @@ class job_store {
   // Newest first; `before` is an exclusive upper bound on the id.
   job_page list(std::optional<job_status> status, int limit, std::optional<std::int64_t> before);
   std::map<job_status, std::int64_t> counts();
+
+  // Wind fields (POST /v1/windfields): immutable once stored. The document is
+  // the contract's normalized JSON text; the metadata columns repeat what a
+  // listing shows so that listing never reads the (up to ~10 MB) document.
+  // insert_windfield assigns id and created_ms and returns the stored row.
+  windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json);
+  std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document);
+  windfield_page list_windfields(int limit, int offset);  // newest first
+
   // Performs a small write transaction; throws when the database is not writable.
   void probe_writable();
   // Moves the WAL into the database file without blocking writers.

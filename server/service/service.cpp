@@ -2,6 +2,7 @@
 // (service.hpp): configuration, signals, start-up, drain and exit.
 #include "service/service.hpp"
 
+#include <algorithm>
 #include <fcntl.h>
 #include <malloc.h>
 #include <signal.h>
@@ -109,7 +110,9 @@ int service_app::start() {
   server_->set_keep_alive_max_count(1000);
   server_->set_read_timeout(5, 0);
   server_->set_write_timeout(5, 0);
-  server_->set_payload_max_length(config_.max_body);
+  // The larger limit; http_api applies each route's own (jobs: max_body,
+  // wind fields: max_windfield_body) before reading a body.
+  server_->set_payload_max_length(std::max(config_.max_body, config_.max_windfield_body));
   server_->set_tcp_nodelay(true);
   server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
   install_api(*server_, api_context{config_, *store_, workers_.get(), metrics_, draining_, waiters_});

@@ -8,6 +8,7 @@
 
 #include "contract/case_json.hpp"
 #include "service/logging.hpp"
+#include "service/windfields.hpp"
 #include "shearfoil/solver.hpp"
 
 namespace shearfoil::server {
@@ -23,6 +24,28 @@ double seconds_since(clock_type::time_point t0) {
 result_summary summarize(const solver::solve_result& r) {
   auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
   return {finite(r.cl), finite(r.cd), finite(r.cm_le), finite(r.cm_c4), r.converged, r.iterations};
+}
+
+bool is_sweep(case_kind k) { return k == case_kind::polar || k == case_kind::flight; }
+
+// The job-list numbers of a run_case outcome: coefficients for single and
+// station cases, row counts for sweeps.
+result_summary summarize(const run_outcome& out, case_kind kind) {
+  result_summary m;
+  m.converged = out.converged;
+  if (is_sweep(kind)) {
+    m.sweep = true;
+    m.rows = out.rows;
+    m.failed_rows = out.failed_rows;
+    return m;
+  }
+  m.cl = out.cl.value_or(0.0);
+  m.cd = out.cd.value_or(0.0);
+  m.cm_le = out.cm_le.value_or(0.0);
+  m.cm_c4 = out.cm_c4.value_or(0.0);
+  if (auto it = out.result.find("iterations"); it != out.result.end() && it->is_number_integer())
+    m.iterations = it->get<int>();
+  return m;
 }
 
 }  // namespace
@@ -248,11 +271,11 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
     parsed = std::move(*ready);
   } else {
     try {
-      parsed = parse_case(nlohmann::json::parse(job.case_json));
-    } catch (const std::exception& e) {
+      parsed = parse_case(nlohmann::json::parse(job.case_json), store_resolver(store_));
+    } catch (const nlohmann::json::exception& e) {
       finish_failed(std::string("stored case is not valid JSON: ") + e.what());
       return;
-    }
+    }  // a store_error while resolving a wind field leaves the job to its lease (run() logs it)
   }
   if (!parsed.value) {
     std::string reason = "stored case is not valid";
@@ -261,14 +284,18 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
     return;
   }
 
-  solver::solve_control control;
-  control.cancel = &s.cancel;
+  // Progress goes to the database at most every progress_interval_ms: the
+  // iteration and residual of a single solve, stations or angles of a sweep.
   auto last_progress = clock_type::now() - std::chrono::hours(1);
   const auto interval = std::chrono::milliseconds(options_.progress_interval_ms);
-  control.progress = [&](int iteration, double residual) {
+  auto due = [&] {
     auto now = clock_type::now();
-    if (now - last_progress < interval) return;
+    if (now - last_progress < interval) return false;
     last_progress = now;
+    return true;
+  };
+  auto record_iteration = [&](int iteration, double residual) {
+    if (!due()) return;
     try {
       store_.record_progress(job.id, owner, iteration, std::isfinite(residual) ? residual : -1.0);
     } catch (const std::exception& e) {
@@ -276,10 +303,85 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
       log_event(spdlog::level::debug, "progress not recorded", {{"job", job.id}, {"error", e.what()}});
     }
   };
+  const char* unit = parsed.kind == case_kind::flight ? "stations" : "angles";
+  auto record_sweep = [&](int done, int total) {
+    if (!due() && done != 0) return;
+    try {
+      store_.record_sweep_progress(job.id, owner, sweep_progress{done, total, unit});
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::debug, "progress not recorded", {{"job", job.id}, {"error", e.what()}});
+    }
+  };
 
-  solver::solve_result result;
+  auto finish_canceled = [&](const std::optional<std::string>& partial, const result_summary& summary) {
+    const double seconds = seconds_since(t0);
+    if (s.interrupted) {
+      persist("release", [&] { return store_.release(job.id, owner); });
+      log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", job.id}});
+      return;
+    }
+    persist("cancel", [&] { return store_.finish_canceled(job.id, owner, partial, summary); });
+    metrics_.observe_solve("canceled", seconds);
+    log_event(spdlog::level::info, "job canceled", {{"job", job.id}});
+    if (finished_) finished_(job.id);
+  };
+  auto finish_succeeded = [&](const std::string& text, const result_summary& summary) {
+    const double seconds = seconds_since(t0);
+    bool ok = persist("complete", [&] { return store_.complete(job.id, owner, text, summary, seconds * 1000.0); });
+    if (!ok) log_event(spdlog::level::warn, "job was taken from this worker; result discarded", {{"job", job.id}});
+    metrics_.observe_solve(summary.converged ? "succeeded" : "succeeded_not_converged", seconds);
+    if (log_enabled(spdlog::level::debug))
+      log_event(spdlog::level::debug, "job succeeded",
+                {{"job", job.id}, {"solve_ms", seconds * 1000.0}, {"converged", summary.converged}});
+    if (finished_) finished_(job.id);
+  };
+
+  // The test seam replaces solver::solve for single cases; everything else
+  // goes through the contract's run_case, as `shearfoil solve` does.
+  if (options_.solve && parsed.kind == case_kind::single) {
+    solver::solve_control control;
+    control.cancel = &s.cancel;
+    control.progress = record_iteration;
+    solver::solve_result result;
+    try {
+      result = options_.solve(*parsed.value, control);
+    } catch (const std::exception& e) {
+      finish_failed(std::string("solver raised an exception: ") + e.what());
+      return;
+    } catch (...) {
+      finish_failed("solver raised an unknown exception");
+      return;
+    }
+    switch (result.status) {
+      case solver::solve_status::ok:
+      case solver::solve_status::not_converged: {
+        std::string text;
+        try {
+          text = result_to_json(result, parsed.normalized).dump();
+        } catch (const std::exception& e) {
+          finish_failed(std::string("result could not be serialised: ") + e.what());
+          return;
+        }
+        finish_succeeded(text, summarize(result));
+        return;
+      }
+      case solver::solve_status::canceled: finish_canceled(std::nullopt, {}); return;
+      default: {
+        std::string reason = solver::to_string(result.status);
+        if (!result.message.empty()) reason += ": " + result.message;
+        finish_failed(reason);
+        return;
+      }
+    }
+  }
+
+  run_control control;
+  control.cancel = &s.cancel;
+  if (is_sweep(parsed.kind)) control.progress = record_sweep;
+  else control.iteration = record_iteration;
+  run_outcome out;
   try {
-    result = options_.solve ? options_.solve(*parsed.value, control) : solver::solve(*parsed.value, control);
+    out = run_case(parsed, control);
   } catch (const std::exception& e) {
     finish_failed(std::string("solver raised an exception: ") + e.what());
     return;
@@ -287,44 +389,37 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
     finish_failed("solver raised an unknown exception");
     return;
   }
-  const double solve_seconds = seconds_since(t0);
-
-  switch (result.status) {
+  auto serialise = [&](std::string& text) {
+    try {
+      text = out.result.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      return true;
+    } catch (const std::exception& e) {
+      finish_failed(std::string("result could not be serialised: ") + e.what());
+      return false;
+    }
+  };
+  switch (out.status) {
     case solver::solve_status::ok:
     case solver::solve_status::not_converged: {
       std::string text;
-      try {
-        text = result_to_json(result, parsed.normalized).dump();
-      } catch (const std::exception& e) {
-        finish_failed(std::string("result could not be serialised: ") + e.what());
-        return;
-      }
-      bool ok = persist("complete", [&] {
-        return store_.complete(job.id, owner, text, summarize(result), solve_seconds * 1000.0);
-      });
-      if (!ok)
-        log_event(spdlog::level::warn, "job was taken from this worker; result discarded", {{"job", job.id}});
-      metrics_.observe_solve(result.converged ? "succeeded" : "succeeded_not_converged", solve_seconds);
-      if (log_enabled(spdlog::level::debug))
-        log_event(spdlog::level::debug, "job succeeded",
-                  {{"job", job.id}, {"solve_ms", solve_seconds * 1000.0}, {"converged", result.converged}});
-      if (finished_) finished_(job.id);
+      if (!serialise(text)) return;
+      finish_succeeded(text, summarize(out, parsed.kind));
       return;
     }
-    case solver::solve_status::canceled:
-      if (s.interrupted) {
-        persist("release", [&] { return store_.release(job.id, owner); });
-        log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", job.id}});
-        return;
+    case solver::solve_status::canceled: {
+      // A sweep keeps the rows it finished; a single solve has nothing to keep.
+      std::optional<std::string> partial;
+      if (is_sweep(parsed.kind) && out.result.is_object() && out.result.contains("table")) {
+        std::string text;
+        if (!serialise(text)) return;
+        partial = std::move(text);
       }
-      persist("cancel", [&] { return store_.finish_canceled(job.id, owner); });
-      metrics_.observe_solve("canceled", solve_seconds);
-      log_event(spdlog::level::info, "job canceled", {{"job", job.id}});
-      if (finished_) finished_(job.id);
+      finish_canceled(partial, summarize(out, parsed.kind));
       return;
+    }
     default: {
-      std::string reason = solver::to_string(result.status);
-      if (!result.message.empty()) reason += ": " + result.message;
+      std::string reason = solver::to_string(out.status);
+      if (!out.message.empty()) reason += ": " + out.message;
       finish_failed(reason);
       return;
     }

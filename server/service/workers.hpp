@@ -1,13 +1,21 @@
 // The solver workers: at most two threads that claim jobs from the store, run
-// solver::solve on them and write the outcome back, plus a supervisor thread
-// that renews the leases of running jobs, picks up cancel requests written to
-// the database, reaps jobs whose lease expired and checkpoints the WAL.
+// them through the contract's run_case (single solves, stations, polars and
+// flights alike; stored wind fields are resolved from the store) and write
+// the outcome back, plus a supervisor thread that renews the leases of running
+// jobs, picks up cancel requests written to the database, reaps jobs whose
+// lease expired and checkpoints the WAL.
 //
-// Outcomes: a solve with status ok or not_converged ends the job `succeeded`
-// (the result says converged = false); canceled ends it `canceled`, or puts it
-// back in the queue when the cancel came from shutdown; any other status, an
-// invalid stored case or an exception from the solver ends it `failed` with the
-// reason. A worker thread survives all of these. When the store cannot be
+// Progress: single and station solves record (iteration, residual); sweeps
+// record (done, total, "stations" | "angles"); both at most every
+// progress_interval_ms. Cancel is checked between iterations, stations and
+// angles.
+//
+// Outcomes: a run with status ok or not_converged ends the job `succeeded`
+// (the result says converged = false; a sweep whose rows partly failed is ok);
+// canceled ends it `canceled` -- a sweep keeps the rows it finished as its
+// result -- or puts it back in the queue when the cancel came from shutdown;
+// any other status, an invalid stored case or an exception from the solver
+// ends it `failed` with the reason. A worker thread survives all of these. When the store cannot be
 // written (busy, disk full) the worker keeps the outcome and retries with
 // backoff; if it gives up, the lease expires and the job runs again.
 #pragma once
@@ -39,8 +47,9 @@ struct worker_options {
   int max_attempts = 3;
   bool checkpoint = false;  // the supervisor checkpoints the WAL (store without auto_checkpoint)
   std::string owner_prefix;  // unique per process; worker i owns "<prefix>/w<i>"
-  // Test seam: the solve to run (default solver::solve), so tests can make it
-  // throw, hang until canceled, or report progress at will.
+  // Test seam: the solve to run for single cases (default: run_case, which
+  // calls solver::solve), so tests can make it throw, hang until canceled, or
+  // report progress at will. Other kinds always go through run_case.
   std::function<solver::solve_result(const solver::solve_case&, const solver::solve_control&)> solve;
 };
 

@@ -1,0 +1,98 @@
+// Wind-field ids, metadata and the store resolver (see windfields.hpp).
+#include "service/windfields.hpp"
+
+#include <charconv>
+
+#include "service/logging.hpp"
+
+namespace shearfoil::server {
+
+namespace {
+constexpr std::string_view id_prefix = "wf_";
+}
+
+std::string windfield_id_text(std::int64_t id) { return std::string(id_prefix) + std::to_string(id); }
+
+std::optional<std::int64_t> parse_windfield_id(std::string_view text) {
+  if (!text.starts_with(id_prefix)) return std::nullopt;
+  text.remove_prefix(id_prefix.size());
+  if (text.empty() || text.size() > 18 || text[0] == '0') return std::nullopt;
+  std::int64_t v = 0;
+  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || p != text.data() + text.size() || v <= 0) return std::nullopt;
+  return v;
+}
+
+std::optional<windfield_meta> windfield_meta_of(const nlohmann::json& doc) {
+  if (!doc.is_object()) return std::nullopt;
+  windfield_meta m;
+  auto number = [&](const char* key, double& out) {
+    auto it = doc.find(key);
+    if (it == doc.end() || !it->is_number()) return false;
+    out = it->get<double>();
+    return true;
+  };
+  auto integer = [&](const char* key, int& out) {
+    auto it = doc.find(key);
+    if (it == doc.end() || !it->is_number_integer()) return false;
+    out = it->get<int>();
+    return true;
+  };
+  if (!number("x0", m.x0) || !number("z0", m.z0) || !number("dx", m.dx) || !number("dz", m.dz) ||
+      !integer("nx", m.nx) || !integer("nz", m.nz))
+    return std::nullopt;
+  if (auto it = doc.find("name"); it != doc.end() && it->is_string()) m.name = it->get<std::string>();
+  if (auto u = doc.find("units"); u != doc.end() && u->is_object()) {
+    if (auto l = u->find("length"); l != u->end() && l->is_string()) m.length_unit = l->get<std::string>();
+    if (auto s = u->find("speed"); s != u->end() && s->is_string()) m.speed_unit = s->get<std::string>();
+  }
+  return m;
+}
+
+nlohmann::json windfield_meta_json(const windfield_meta& m) {
+  const std::string id = windfield_id_text(m.id);
+  return {{"id", id},
+          {"name", m.name},
+          {"units", {{"length", m.length_unit}, {"speed", m.speed_unit}}},
+          {"nx", m.nx},
+          {"nz", m.nz},
+          {"nodes", static_cast<std::int64_t>(m.nx) * m.nz},
+          {"x0", m.x0},
+          {"z0", m.z0},
+          {"dx", m.dx},
+          {"dz", m.dz},
+          {"x_max", m.x0 + (m.nx - 1) * m.dx},
+          {"z_max", m.z0 + (m.nz - 1) * m.dz},
+          {"created_at", iso_time_ms(m.created_ms)},
+          {"links", {{"self", "/v1/windfields/" + id}}}};
+}
+
+std::string windfield_document_text(const windfield_record& r) {
+  const std::string id = windfield_id_text(r.meta.id);
+  nlohmann::json added = {{"id", id},
+                          {"created_at", iso_time_ms(r.meta.created_ms)},
+                          {"links", {{"self", "/v1/windfields/" + id}}}};
+  std::string head = added.dump();  // {"created_at":...,"id":...,"links":{...}}
+  const std::string& doc = r.document_json;
+  const auto open = doc.find('{');
+  if (open == std::string::npos) return head;  // not an object: never stored so
+  const auto rest = doc.find_first_not_of(" \t\r\n", open + 1);
+  head.pop_back();  // drop the closing brace
+  if (rest == std::string::npos || doc[rest] == '}') return head + "}";
+  return head + "," + doc.substr(open + 1);
+}
+
+windfield_resolver store_resolver(job_store& store, std::size_t* bytes) {
+  return [&store, bytes](const std::string& id_text) -> std::optional<nlohmann::json> {
+    auto id = parse_windfield_id(id_text);
+    if (!id) return std::nullopt;
+    auto record = store.get_windfield(*id, true);
+    if (!record) return std::nullopt;
+    auto doc = nlohmann::json::parse(record->document_json, nullptr, false);
+    if (doc.is_discarded()) return std::nullopt;
+    if (bytes) *bytes += record->document_json.size();
+    return doc;
+  };
+}
+
+}  // namespace shearfoil::server
