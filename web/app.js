@@ -1,19 +1,30 @@
 // shearfoil's web page: builds a case from the form (the JSON contract of
 // schema/case.schema.json), submits it to POST /v1/jobs, polls the job until
-// it is terminal, and draws its result as inline SVG (Cp, airfoil shape,
-// iteration history). Also keeps a table of recent jobs. Plain JavaScript with
-// no dependencies; every value from the server reaches the page through
+// it is terminal, and draws its result as inline SVG: for one case Cp, the
+// airfoil shape, the iteration history and (output.field) the solved flow;
+// for sweeps the Cl and Cm curves and the table. Wind-field cases also draw
+// the field with the flight path; stored wind fields are listed from and
+// uploaded to /v1/windfields. Also keeps a table of recent jobs. Plain
+// JavaScript with no dependencies (plot.js and fields.js are the page's
+// drawing helpers); every value from the server reaches the page through
 // textContent or SVG attributes, never as markup.
 'use strict';
 
 (() => {
-  const SVG_NS = 'http://www.w3.org/2000/svg';
+  const { fixed, short_number, svg_element, view_size, clear_svg, nice_ticks, draw_axes, polyline_points,
+    draw_legend, finite_runs, run_points } = window.shearfoil_plot;
+  const fields = window.shearfoil_fields;
   const TERMINAL = new Set(['succeeded', 'failed', 'canceled']);
   const JOBS_LIMIT = 20;
   const JOBS_REFRESH_MS = 5000;
   const POLL_FIRST_MS = 120;   // first status poll; grows to POLL_MAX_MS
   const POLL_MAX_MS = 1000;
   const FOLLOW_LIMIT_MS = 30 * 60 * 1000;  // stop polling one job after 30 min
+  const WINDFIELDS_LIMIT = 50;
+  const REDRAW_MS = 150;       // form edits are drawn after this quiet time
+  const SOLVER_DEFAULT_SIZE = '10';     // domain size (chords) of the contract's default
+  const WIND_FIELD_DEFAULT_SIZE = '50'; // ... and with a wind-field onset (the seed's square)
+  const DEFAULT_CHORD_M = 3.048;        // 10 ft, the contract's default chord
   const JOUKOWSKI_PRESETS = {  // the seed's defaults (centre x, centre y, radius)
     'joukowski-symmetric': [-0.092376, 0, 1.092376],
     'joukowski-cambered': [-0.05, 0.05, 0.5],
@@ -34,15 +45,61 @@
       draft: $('#draft-on').checked ? 'on' : 'off',
       'draft-type': $('#draft-type').value,
       reference: $('#reference-kind').value,
+      'wind-source': $('#wind-source').value,
+      sweep: $('#sweep-type').value,
     };
   }
 
   function update_visibility() {
+    // A flight needs a wind field: offer it only then.
+    const flight = $('#sweep-type option[value="flight"]');
+    flight.disabled = $('#onset-type').value !== 'wind_field';
+    if (flight.disabled && $('#sweep-type').value === 'flight') $('#sweep-type').value = 'none';
     const state = form_state();
     for (const element of $$('[data-show-when]')) {
       const [key, values] = element.dataset.showWhen.split(':');
       element.hidden = !values.split(',').includes(state[key]);
     }
+    update_unit_labels();
+  }
+
+  // ------------------------------------------------------------ wind-field units
+
+  // The unit names shown in labels, and the greyed defaults of the empty
+  // microburst inputs, follow the chosen units.
+  function update_unit_labels() {
+    const units = { length: $('#wind-length').value, speed: $('#wind-speed').value };
+    for (const span of $$('[data-unit]')) span.textContent = units[span.dataset.unit];
+    for (const input of $$('input[data-default-si]')) {
+      const factor = input.dataset.unitKind === 'speed' ? fields.speed_factor(units.speed) : fields.length_factor(units.length);
+      input.placeholder = String(Number((Number(input.dataset.defaultSi) / factor).toPrecision(6)));
+    }
+  }
+
+  // Changing a unit converts the values already entered, so the physical
+  // case stays the same (6 significant digits).
+  function convert_units(kind, from, to) {
+    const factor_of = kind === 'speed' ? fields.speed_factor : fields.length_factor;
+    const factor = factor_of(from) / factor_of(to);
+    if (!(factor > 0) || factor === 1) return;
+    const convert = (text) => {
+      const value = Number(text.trim());
+      return text.trim() === '' || !Number.isFinite(value) ? text : String(Number((value * factor).toPrecision(6)));
+    };
+    for (const input of $$(`input[data-unit-kind="${kind}"]`)) input.value = convert(input.value);
+    if (kind === 'length') {
+      for (const input of $$('input[data-unit-kind="length-list"]')) {
+        input.value = input.value.split(',').map((part) => convert(part)).join(', ');
+      }
+    }
+  }
+
+  // The seed's 50-chord square is the default domain with a wind field; swap
+  // the size when the onset type changes and the size is still the default.
+  function apply_domain_default(onset_type) {
+    const size = $('#domain-size');
+    if (onset_type === 'wind_field' && size.value === SOLVER_DEFAULT_SIZE) size.value = WIND_FIELD_DEFAULT_SIZE;
+    if (onset_type !== 'wind_field' && size.value === WIND_FIELD_DEFAULT_SIZE) size.value = SOLVER_DEFAULT_SIZE;
   }
 
   function apply_joukowski_preset() {
@@ -100,9 +157,13 @@
 
     put(doc, 'panels', read_number('panels', '/panels', errors));
     put(doc, 'control_point', read_number('control-point', '/control_point', errors));
-    put(doc, 'alpha_deg', read_number('alpha', '/alpha_deg', errors));
+    if (state.sweep !== 'polar') put(doc, 'alpha_deg', read_number('alpha', '/alpha_deg', errors));
 
-    doc.onset = put({ type: state.onset }, 'speed', read_number('onset-speed', '/onset/speed', errors));
+    if (state.onset === 'wind_field') {
+      doc.onset = build_wind_onset(state, errors);
+    } else {
+      doc.onset = put({ type: state.onset }, 'speed', read_number('onset-speed', '/onset/speed', errors));
+    }
     if (state.onset === 'linear_shear') {
       put(doc.onset, 'shear', read_number('onset-shear', '/onset/shear', errors));
     } else if (state.onset === 'gaussian') {
@@ -110,7 +171,7 @@
       put(doc.onset, 'width', read_number('onset-width', '/onset/width', errors));
     }
 
-    if (state.draft === 'on') {
+    if (state.draft === 'on' && state.onset !== 'wind_field') {
       const type = state['draft-type'];
       doc.draft = { type, direction: $('#draft-direction').value };
       put(doc.draft, 'speed', read_number('draft-speed', '/draft/speed', errors));
@@ -131,12 +192,76 @@
     put(iteration, 'tolerance', read_number('iteration-tolerance', '/iteration/tolerance', errors));
     if (Object.keys(iteration).length) doc.iteration = iteration;
 
-    if (state.reference === 'fixed') {
-      doc.reference = put({}, 'speed', read_number('reference-speed', '/reference/speed', errors));
-    } else {
-      doc.reference = 'stagnation_streamline';
+    // Station solves reference Cl' to V_air and Cl to the local speed: the
+    // reference setting does not apply to wind fields.
+    if (state.onset !== 'wind_field') {
+      if (state.reference === 'fixed') {
+        doc.reference = put({}, 'speed', read_number('reference-speed', '/reference/speed', errors));
+      } else {
+        doc.reference = 'stagnation_streamline';
+      }
+    }
+
+    if (state.sweep === 'polar') {
+      const range = {};
+      put(range, 'from', read_number('polar-from', '/sweep/alpha_deg/from', errors));
+      put(range, 'to', read_number('polar-to', '/sweep/alpha_deg/to', errors));
+      put(range, 'step', read_number('polar-step', '/sweep/alpha_deg/step', errors));
+      doc.sweep = { type: 'polar', alpha_deg: range };
+    } else if (state.sweep === 'flight') {
+      const x = {};
+      put(x, 'from', read_number('flight-from', '/sweep/x/from', errors));
+      put(x, 'to', read_number('flight-to', '/sweep/x/to', errors));
+      put(x, 'count', read_number('flight-count', '/sweep/x/count', errors));
+      doc.sweep = { type: 'flight', x, altitudes: read_list('flight-altitudes', '/sweep/altitudes', errors),
+        compare_uniform: $('#flight-compare').checked };
+    } else if ($('#output-field').checked) {
+      doc.output = { field: true };
     }
     return { doc, errors };
+  }
+
+  // The wind_field onset: the field (built-in microburst, or a stored one by
+  // id), units, airspeed, chord, station (not for flights: the sweep names the
+  // stations), direction, interpolation and station model.
+  function build_wind_onset(state, errors) {
+    const onset = { type: 'wind_field' };
+    if (state['wind-source'] === 'stored') {
+      const id = $('#windfield-id').value;
+      if (!id) errors.push({ pointer: '/onset/field/id', message: 'choose a stored wind field, or upload one' });
+      onset.field = { type: 'stored', id };
+    } else {
+      onset.field = { type: 'microburst' };
+      put(onset.field, 'radius', read_number('mb-radius', '/onset/field/radius', errors));
+      put(onset.field, 'max_outflow', read_number('mb-max-outflow', '/onset/field/max_outflow', errors));
+      put(onset.field, 'max_outflow_altitude', read_number('mb-max-altitude', '/onset/field/max_outflow_altitude', errors));
+      put(onset.field, 'outflow_depth', read_number('mb-depth', '/onset/field/outflow_depth', errors));
+      put(onset.field, 'x_center', read_number('mb-center', '/onset/field/x_center', errors));
+    }
+    onset.units = { length: $('#wind-length').value, speed: $('#wind-speed').value };
+    put(onset, 'airspeed', read_number('airspeed', '/onset/airspeed', errors));
+    put(onset, 'chord', read_number('chord', '/onset/chord', errors));
+    if (state.sweep !== 'flight') {
+      const station = {};
+      put(station, 'x', read_number('station-x', '/onset/station/x', errors));
+      put(station, 'altitude', read_number('station-altitude', '/onset/station/altitude', errors));
+      if (Object.keys(station).length) onset.station = station;
+    }
+    onset.direction = $('#direction').value;
+    onset.interpolation = $('#interpolation').value;
+    onset.model = $('#station-model').value;
+    return onset;
+  }
+
+  // A comma- (or space-) separated list of numbers; an entry that is not a
+  // number is reported at its index (pointer/k).
+  function read_list(id, pointer, errors) {
+    const parts = document.getElementById(id).value.split(/[\s,;]+/).filter((part) => part !== '');
+    return parts.map((part, k) => {
+      const value = Number(part);
+      if (!Number.isFinite(value)) errors.push({ pointer: `${pointer}/${k}`, message: `"${part}" is not a number` });
+      return Number.isFinite(value) ? value : part;
+    });
   }
 
   // ------------------------------------------------------------ errors
@@ -255,15 +380,17 @@
   // ------------------------------------------------------------ HTTP
 
   // One request to the API; resolves to {status, headers, body} where body is
-  // parsed JSON when the answer is JSON. Rejects only on network failure.
-  async function api(method, path, body) {
+  // parsed JSON when the answer is JSON. A body is sent as JSON, unless
+  // content_type is given: then it is sent as it is (an uploaded file).
+  // Rejects only on network failure.
+  async function api(method, path, body, content_type) {
     const headers = { Accept: 'application/json, application/problem+json' };
     const token = $('#api-token').value.trim();
     if (token) headers.Authorization = `Bearer ${token}`;
     const init = { method, headers, cache: 'no-store' };
     if (body !== undefined) {
-      headers['Content-Type'] = 'application/json';
-      init.body = JSON.stringify(body);
+      headers['Content-Type'] = content_type || 'application/json';
+      init.body = content_type ? body : JSON.stringify(body);
     }
     const response = await fetch(path, init);
     const text = await response.text();
@@ -284,18 +411,6 @@
 
   // ------------------------------------------------------------ formatting
 
-  function fixed(value, digits) {
-    if (typeof value !== 'number' || !Number.isFinite(value)) return '—';
-    const text = value.toFixed(digits);
-    return /^-0\.?0*$/.test(text) ? text.slice(1) : text;
-  }
-
-  function short_number(value) {
-    if (typeof value !== 'number' || !Number.isFinite(value)) return '—';
-    if (value === 0) return '0';
-    const magnitude = Math.abs(value);
-    return magnitude >= 1e-3 && magnitude < 1e5 ? String(Number(value.toPrecision(4))) : value.toExponential(2);
-  }
 
   function format_time(value) {
     if (value === undefined || value === null || value === '') return '';
@@ -314,106 +429,6 @@
   }
 
   // ------------------------------------------------------------ SVG drawing
-
-  function svg_element(tag, attributes = {}, text) {
-    const element = document.createElementNS(SVG_NS, tag);
-    for (const [name, value] of Object.entries(attributes)) element.setAttribute(name, String(value));
-    if (text !== undefined) element.textContent = text;
-    return element;
-  }
-
-  function view_size(svg) {
-    const box = svg.viewBox.baseVal;
-    return { width: box.width, height: box.height };
-  }
-
-  function clear_svg(svg, message) {
-    svg.textContent = '';
-    delete svg.dataset.job;
-    if (message) {
-      const { width, height } = view_size(svg);
-      svg.append(svg_element('text', { x: width / 2, y: height / 2, class: 'plot-message', 'text-anchor': 'middle' }, message));
-    }
-  }
-
-  // Ticks at 1, 2 or 5 times a power of ten covering [lo, hi].
-  function nice_ticks(lo, hi, count) {
-    if (!(hi > lo)) {
-      const pad = Math.abs(lo) > 0 ? Math.abs(lo) * 0.1 : 1;
-      lo -= pad;
-      hi += pad;
-    }
-    const raw = (hi - lo) / count;
-    const power = 10 ** Math.floor(Math.log10(raw));
-    const norm = raw / power;
-    const step = (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * power;
-    const start = Math.floor(lo / step + 1e-9) * step;
-    const end = Math.ceil(hi / step - 1e-9) * step;
-    const digits = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
-    const ticks = [];
-    for (let i = 0; start + i * step <= end + step * 1e-6; i += 1) ticks.push(start + i * step);
-    return { lo: start, hi: end, ticks, label: (v) => fixed(v, digits) };
-  }
-
-  // A plot frame: linear or log scales, grid, ticks, tick labels and axis
-  // titles. Returns the mapping functions for data coordinates.
-  function draw_axes(svg, frame) {
-    const { left, top, width, height, x, y } = frame;
-    const sx = (v) => left + ((v - x.lo) / (x.hi - x.lo)) * width;
-    const y_of = y.log ? (v) => Math.log10(v) : (v) => v;
-    const sy = (v) => top + height - ((y_of(v) - y.lo) / (y.hi - y.lo)) * height;
-    const grid = svg_element('g', { class: 'grid' });
-    const labels = svg_element('g', { class: 'tick-labels' });
-    for (const t of x.ticks) {
-      const px = sx(t);
-      grid.append(svg_element('line', { x1: px, x2: px, y1: top, y2: top + height }));
-      labels.append(svg_element('text', { x: px, y: top + height + 16, 'text-anchor': 'middle' }, x.label(t)));
-    }
-    for (const t of y.ticks) {
-      const py = y.log ? top + height - ((t - y.lo) / (y.hi - y.lo)) * height : sy(t);
-      grid.append(svg_element('line', { x1: left, x2: left + width, y1: py, y2: py }));
-      const label = svg_element('text', { x: left - 6, y: py + 4, 'text-anchor': 'end' });
-      if (y.log) {
-        label.textContent = '10';
-        label.append(svg_element('tspan', { dy: -6, class: 'exponent' }, String(t).replace('-', '−')));
-      } else {
-        label.textContent = y.label(t);
-      }
-      labels.append(label);
-    }
-    svg.append(grid);
-    svg.append(svg_element('rect', { x: left, y: top, width, height, class: 'frame' }));
-    svg.append(labels);
-    svg.append(svg_element('text', { x: left + width / 2, y: top + height + 36, class: 'axis-title', 'text-anchor': 'middle' }, frame.x_title));
-    const ty = top + height / 2;
-    const y_title = svg_element('text', { x: 16, y: ty, class: 'axis-title', 'text-anchor': 'middle', transform: `rotate(-90 16 ${ty})` });
-    // "name_sub" draws sub as a subscript (−C_p).
-    const [name, sub] = frame.y_title.split('_');
-    y_title.textContent = name;
-    if (sub) y_title.append(svg_element('tspan', { dy: 3, class: 'subscript' }, sub));
-    svg.append(y_title);
-    return { sx, sy };
-  }
-
-  function polyline_points(xs, ys, sx, sy) {
-    const points = [];
-    for (let i = 0; i < Math.min(xs.length, ys.length); i += 1) {
-      if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) points.push(`${sx(xs[i]).toFixed(2)},${sy(ys[i]).toFixed(2)}`);
-    }
-    return points.join(' ');
-  }
-
-  function draw_legend(svg, x, y, entries) {
-    const legend = svg_element('g', { class: 'legend', transform: `translate(${x} ${y})` });
-    legend.append(svg_element('rect', { x: -8, y: -12, width: 132, height: entries.length * 18 + 8, class: 'legend-box' }));
-    entries.forEach((entry, i) => {
-      const ly = i * 18;
-      legend.append(svg_element('line', { x1: 0, x2: 22, y1: ly - 4, y2: ly - 4, class: entry.cls }));
-      legend.append(svg_element('circle', { cx: 11, cy: ly - 4, r: 2.5, class: `${entry.cls} marker` }));
-      legend.append(svg_element('text', { x: 30, y: ly }, entry.label));
-    });
-    svg.append(legend);
-  }
 
   // Cp along the chord for both surfaces, -Cp upward.
   function draw_cp(svg, surface) {
@@ -522,9 +537,24 @@
   // ------------------------------------------------------------ results
 
   const COEFFICIENT_IDS = ['cl', 'cd', 'cm-le', 'cm-c4', 'zero-lift', 'u-upstream', 'converged', 'iterations'];
+  const STATION_IDS = ['cl-prime', 'cm-le-prime', 'cm-c4-prime', 'flow-angle', 'wind-u', 'wind-w', 'local-speed', 'station-where'];
+
+  let shown_result = null;  // {job_id, result} of the result on the panel (for redraws)
+
+  // Which result views are visible: kind is "single", "station", "polar",
+  // "flight", or null (nothing shown yet).
+  function show_views(kind) {
+    const sweep = kind === 'polar' || kind === 'flight';
+    $('#coefficients').hidden = sweep;
+    $('#single-plots').hidden = sweep;
+    $('#station-values').hidden = kind !== 'station';
+    $('#sweep-section').hidden = !sweep;
+    if (kind) $('.result-panel').dataset.kind = kind;
+    else delete $('.result-panel').dataset.kind;
+  }
 
   function clear_result(message) {
-    for (const id of COEFFICIENT_IDS) {
+    for (const id of COEFFICIENT_IDS.concat(STATION_IDS)) {
       const element = document.getElementById(id);
       element.textContent = '—';
       delete element.dataset.value;
@@ -533,6 +563,15 @@
     clear_svg($('#cp-plot'), message);
     clear_svg($('#shape-plot'));
     clear_svg($('#history-plot'));
+    clear_svg($('#sweep-cl-plot'));
+    clear_svg($('#sweep-cm-plot'));
+    clear_svg($('#flow-plot'));
+    $('#flow-figure').hidden = true;
+    $('#sweep-table thead').replaceChildren();
+    $('#sweep-table tbody').replaceChildren();
+    $('#sweep-legend').replaceChildren();
+    show_views(null);
+    shown_result = null;
     delete $('.result-panel').dataset.job;
   }
 
@@ -542,7 +581,25 @@
     if (value !== undefined) element.dataset.value = String(value);
   }
 
+  function result_kind(result) {
+    if (result.kind === 'polar' || result.kind === 'flight') return result.kind;
+    return result.station ? 'station' : 'single';
+  }
+
   function render_result(job_id, result) {
+    const kind = result_kind(result);
+    show_views(kind);
+    shown_result = { job_id, result };
+    if (kind === 'polar' || kind === 'flight') render_sweep(job_id, result, kind);
+    else render_single(result, kind);
+    const onset = result.case && result.case.onset;
+    if (onset && onset.type === 'wind_field') draw_wind_for_case(result.case, `Drawn for job ${job_id}.`);
+    else schedule_form_redraw();
+    for (const svg of $$('.result-panel svg')) svg.dataset.job = String(job_id);
+    $('.result-panel').dataset.job = String(job_id);
+  }
+
+  function render_single(result, kind) {
     set_value('cl', fixed(result.cl, 4), result.cl);
     set_value('cd', fixed(result.cd, 4), result.cd);
     set_value('cm-le', fixed(result.cm_le, 4), result.cm_le);
@@ -553,7 +610,20 @@
     set_value('converged', result.converged === true ? 'yes' : result.converged === false ? 'no' : '—');
     set_value('iterations', Number.isFinite(result.iterations) ? String(result.iterations) : '—', result.iterations);
     const parts = [];
-    if (reference.kind === 'fixed' || reference.kind === 'speed') {
+    if (kind === 'station') {
+      const station = result.station;
+      const units = (result.case && result.case.onset && result.case.onset.units) || {};
+      const speed = units.speed || 'm/s', length = units.length || 'm';
+      set_value('cl-prime', fixed(station.cl_prime, 4), station.cl_prime);
+      set_value('cm-le-prime', fixed(station.cm_le_prime, 4), station.cm_le_prime);
+      set_value('cm-c4-prime', fixed(station.cm_c4_prime, 4), station.cm_c4_prime);
+      set_value('flow-angle', `${fixed(station.flow_angle_deg, 3)}°`, station.flow_angle_deg);
+      set_value('wind-u', `${short_number(station.wind_u)} ${speed}`, station.wind_u);
+      set_value('wind-w', `${short_number(station.wind_w)} ${speed}`, station.wind_w);
+      set_value('local-speed', fixed(station.local_speed, 4), station.local_speed);
+      set_value('station-where', `x ${short_number(station.x)}, z ${short_number(station.altitude)} ${length}`);
+      parts.push('Cl′ and Cm′ are referenced to the airspeed V_air (normal to the path); Cl, Cd and Cm to the local speed at the square\'s centre (normal to the local wind).');
+    } else if (reference.kind === 'fixed' || reference.kind === 'speed') {
       parts.push(`Cp referred to the fixed speed ${short_number(reference.speed)}.`);
     } else if (reference.speed !== undefined) {
       parts.push(`Cp referred to U(y∞) = ${short_number(reference.speed)} on the stagnation streamline` +
@@ -569,8 +639,366 @@
     draw_cp($('#cp-plot'), result.surface);
     draw_shape($('#shape-plot'), result.panels);
     draw_history($('#history-plot'), result.residual_history, tolerance);
-    for (const svg of $$('.result-panel svg')) svg.dataset.job = String(job_id);
-    $('.result-panel').dataset.job = String(job_id);
+    draw_flow(result);
+  }
+
+  // The solved flow, when the result carries the grid field.
+  function draw_flow(result) {
+    const field = result.field;
+    const usable = field && Number.isInteger(field.n) && field.n >= 2 && Array.isArray(field.x) &&
+      field.x.length === field.n * field.n && Array.isArray(field.u) && Array.isArray(field.vorticity);
+    $('#flow-figure').hidden = !usable;
+    if (!usable) return;
+    const drawn = fields.draw_flow_map($('#flow-plot'), field, result.panels, $('#flow-zoom').value);
+    $('#flow-plot').dataset.streamlines = String(drawn.streamlines);
+  }
+
+  // ------------------------------------------------------------ sweeps
+
+  // The table's column `name` as numbers (null -> NaN), or null when absent.
+  function column(table, name) {
+    const index = table.columns.indexOf(name);
+    if (index < 0) return null;
+    return table.rows.map((row) => (typeof row[index] === 'number' ? row[index] : Number.NaN));
+  }
+
+  // Curves on a linear frame: series [{xs, ys, cls, dashed}], split at
+  // missing values; a dashed zero line when zero is inside.
+  function draw_curves(svg, x_title, y_title, series) {
+    svg.textContent = '';
+    const xs = series.flatMap((s) => s.xs).filter(Number.isFinite);
+    const ys = series.flatMap((s) => s.ys).filter(Number.isFinite);
+    if (xs.length === 0 || ys.length === 0) { clear_svg(svg, 'No solved rows to plot.'); return 0; }
+    const { width, height } = view_size(svg);
+    const frame = {
+      left: 60, top: 12, width: width - 60 - 14, height: height - 12 - 46,
+      x: nice_ticks(Math.min(...xs), Math.max(...xs), 6), y: nice_ticks(Math.min(...ys), Math.max(...ys), 5),
+      x_title, y_title,
+    };
+    const { sx, sy } = draw_axes(svg, frame);
+    if (frame.y.lo < 0 && frame.y.hi > 0) {
+      svg.append(svg_element('line', { x1: frame.left, x2: frame.left + frame.width, y1: sy(0), y2: sy(0), class: 'zero-line' }));
+    }
+    let drawn = 0;
+    for (const s of series) {
+      for (const run of finite_runs(s.xs, s.ys)) {
+        svg.append(svg_element('polyline', { points: run_points(run, sx, sy), class: `series ${s.cls}${s.dashed ? ' dashed' : ''}` }));
+        drawn += 1;
+      }
+      if (!s.dashed) {
+        const markers = svg_element('g', { class: `${s.cls} marker` });
+        for (let i = 0; i < s.xs.length; i += 1) {
+          if (Number.isFinite(s.xs[i]) && Number.isFinite(s.ys[i])) markers.append(svg_element('circle', { cx: sx(s.xs[i]), cy: sy(s.ys[i]), r: 2 }));
+        }
+        svg.append(markers);
+      }
+    }
+    return drawn;
+  }
+
+  function legend_item(cls, dashed, text) {
+    const item = document.createElement('li');
+    const swatch = document.createElement('span');
+    swatch.className = `swatch ${cls}${dashed ? ' dashed' : ''}`;
+    swatch.setAttribute('aria-hidden', 'true');
+    item.append(swatch, text);
+    return item;
+  }
+
+  function render_sweep(job_id, result, kind) {
+    const table = result.table && Array.isArray(result.table.columns) && Array.isArray(result.table.rows)
+      ? result.table : { columns: [], rows: [], units: {} };
+    const units = table.units || {};
+    const legend = [];
+    let curves = 0;
+    if (kind === 'flight') {
+      const length = units.x || units.altitude || '';
+      const x = column(table, 'x') || [], altitude = column(table, 'altitude') || [];
+      const altitudes = [...new Set(altitude.filter(Number.isFinite))];
+      const lift = [], moment = [];
+      altitudes.forEach((a, k) => {
+        const rows = altitude.map((v, i) => (v === a ? i : -1)).filter((i) => i >= 0);
+        const pick = (values) => (values ? rows.map((i) => values[i]) : null);
+        const xs = pick(x), cls = `series-${k % 6}`;
+        const label = `${short_number(a)} ${length}`.trim();
+        lift.push({ xs, ys: pick(column(table, 'cl_prime')) || [], cls });
+        moment.push({ xs, ys: pick(column(table, 'cm_le_prime')) || [], cls });
+        const lift_uniform = pick(column(table, 'cl_prime_uniform')), moment_uniform = pick(column(table, 'cm_le_prime_uniform'));
+        if (lift_uniform) lift.push({ xs, ys: lift_uniform, cls, dashed: true });
+        if (moment_uniform) moment.push({ xs, ys: moment_uniform, cls, dashed: true });
+        legend.push(legend_item(cls, false, `altitude ${label}`));
+      });
+      if (table.columns.includes('cl_prime_uniform')) legend.push(legend_item('series-neutral', true, 'uniform centre wind (no shear)'));
+      const x_title = `x (${length})`;
+      curves += draw_curves($('#sweep-cl-plot'), x_title, 'Cl′', lift);
+      curves += draw_curves($('#sweep-cm-plot'), x_title, 'Cm,le′', moment);
+      $('#sweep-heading').textContent = `Flight: ${altitudes.length} altitude${altitudes.length === 1 ? '' : 's'}, ${table.rows.length} stations in all`;
+      $('#sweep-cl-caption').textContent = 'Lift coefficient Cl′ (referenced to V_air) along the path, one curve per altitude.';
+      $('#sweep-cm-caption').textContent = 'Leading-edge moment coefficient Cm,le′ (referenced to V_air) along the path.';
+    } else {
+      const alpha = column(table, 'alpha_deg') || [];
+      const lift_name = table.columns.includes('cl') ? 'cl' : 'cl_prime';
+      curves += draw_curves($('#sweep-cl-plot'), 'α (degrees)', 'Cl', [{ xs: alpha, ys: column(table, lift_name) || [], cls: 'series-0' }]);
+      const moments = [{ xs: alpha, ys: column(table, 'cm_le') || [], cls: 'series-1' }];
+      if (table.columns.includes('cm_c4')) moments.push({ xs: alpha, ys: column(table, 'cm_c4'), cls: 'series-2' });
+      curves += draw_curves($('#sweep-cm-plot'), 'α (degrees)', 'Cm', moments);
+      legend.push(legend_item('series-0', false, 'Cl'), legend_item('series-1', false, 'Cm,le'));
+      if (moments.length > 1) legend.push(legend_item('series-2', false, 'Cm,c/4'));
+      $('#sweep-heading').textContent = `α polar: ${table.rows.length} angles`;
+      $('#sweep-cl-caption').textContent = 'Lift coefficient against the angle of attack (Cl–α).';
+      $('#sweep-cm-caption').textContent = 'Moment coefficients about the leading edge and the quarter chord (Cm–α).';
+    }
+    $('#sweep-legend').replaceChildren(...legend);
+    $('#sweep-section').dataset.curves = String(curves);
+    render_table(table);
+    const base = `/v1/jobs/${encodeURIComponent(job_id)}`;
+    $('#table-csv').href = `${base}/table?format=csv`;
+    $('#table-csv').setAttribute('download', `job-${job_id}.csv`);
+    $('#plot-svg').href = `${base}/plot.svg`;
+    const failed = Number.isFinite(result.failed_rows) ? result.failed_rows : 0;
+    $('#result-note').textContent = failed > 0
+      ? `${failed} of ${table.rows.length} solves failed; their rows are marked and their numbers left empty.`
+      : (result.status && result.status !== 'ok' ? `Status ${result.status}${result.message ? `: ${result.message}` : ''}.` : '');
+  }
+
+  // The table as the API gives it: header "name (unit)", numbers to 5
+  // significant digits (the CSV has them all), failed rows marked.
+  function render_table(table) {
+    const units = table.units || {};
+    const head = document.createElement('tr');
+    for (const name of table.columns) {
+      const cell = document.createElement('th');
+      cell.scope = 'col';
+      cell.textContent = units[name] ? `${name} (${units[name]})` : name;
+      head.append(cell);
+    }
+    const status_index = table.columns.indexOf('status');
+    const rows = table.rows.map((values) => {
+      const row = document.createElement('tr');
+      if (status_index >= 0 && values[status_index] !== 'ok') row.className = 'failed-row';
+      for (const value of values) {
+        const cell = document.createElement('td');
+        if (typeof value === 'number') cell.textContent = Number.isInteger(value) ? String(value) : String(Number(value.toPrecision(5)));
+        else if (typeof value === 'boolean') cell.textContent = value ? 'yes' : 'no';
+        else if (value === null || value === undefined) cell.textContent = '—';
+        else cell.textContent = String(value);
+        row.append(cell);
+      }
+      return row;
+    });
+    $('#sweep-table thead').replaceChildren(head);
+    $('#sweep-table tbody').replaceChildren(...rows);
+  }
+
+  // Links to the API need the token when the server has one: fetch with it
+  // and hand the browser the bytes; without a token the link works as is.
+  async function open_api_link(event) {
+    const token = $('#api-token').value.trim();
+    const anchor = event.currentTarget;
+    if (!token || anchor.getAttribute('href') === '#') return;
+    event.preventDefault();
+    const response = await fetch(anchor.href, { headers: { Authorization: `Bearer ${token}` }, cache: 'no-store' });
+    if (!response.ok) {
+      show_general_error(`Reading ${anchor.textContent} failed (HTTP ${response.status})`);
+      return;
+    }
+    const url = URL.createObjectURL(await response.blob());
+    const temporary = document.createElement('a');
+    temporary.href = url;
+    if (anchor.hasAttribute('download')) temporary.download = anchor.getAttribute('download');
+    else temporary.target = '_blank';
+    temporary.click();
+    setTimeout(() => URL.revokeObjectURL(url), 60000);
+  }
+
+  // ------------------------------------------------------------ wind fields
+
+  const stored_fields = new Map();  // id -> full wind-field document (GET /v1/windfields/{id})
+
+  async function stored_field(id) {
+    if (stored_fields.has(id)) return stored_fields.get(id);
+    const response = await api('GET', `/v1/windfields/${encodeURIComponent(id)}`);
+    if (response.status !== 200 || typeof response.body !== 'object') {
+      throw new Error(response.body && response.body.detail ? response.body.detail : `HTTP ${response.status}`);
+    }
+    stored_fields.set(id, response.body);
+    return response.body;
+  }
+
+  // Evenly spaced stations of a flight sweep's x: a list, or {from, to, count}.
+  function sweep_stations(x) {
+    if (Array.isArray(x)) return x.filter(Number.isFinite);
+    if (!x || !Number.isFinite(x.from) || !Number.isFinite(x.to)) return [];
+    const count = Math.min(2000, Math.max(1, Math.round(Number.isFinite(x.count) ? x.count : 2)));
+    if (count === 1) return [x.from];
+    return Array.from({ length: count }, (_, k) => x.from + ((x.to - x.from) * k) / (count - 1));
+  }
+
+  let wind_draw_token = 0;
+
+  // Draws the wind field of a case document (the form's, or a result's
+  // normalized case): the microburst sampled here, a grid given inline, or a
+  // stored field fetched by id; with the flight paths or the station.
+  async function draw_wind_for_case(doc, source_note) {
+    const token = ++wind_draw_token;
+    const figure = $('#wind-figure');
+    const onset = doc && doc.onset;
+    if (!onset || onset.type !== 'wind_field') { figure.hidden = true; return; }
+    const units = { length: (onset.units && onset.units.length) || 'm', speed: (onset.units && onset.units.speed) || 'm/s' };
+    const L = fields.length_factor(units.length), S = fields.speed_factor(units.speed);
+    const field = onset.field || { type: 'microburst' };
+    const svg = $('#wind-plot');
+    let made;
+    let note = source_note || '';
+    try {
+      if (field.type === 'stored') {
+        if (!field.id) { figure.hidden = false; clear_svg(svg, 'Choose a stored wind field, or upload one.'); return; }
+        const stored = await stored_field(field.id);
+        if (token !== wind_draw_token) return;
+        made = fields.gridded_wind(stored);
+        note = `Stored field “${stored.name || field.id}” (${stored.nx} × ${stored.nz} nodes). ${note}`;
+      } else if (field.type === 'grid') {
+        made = fields.gridded_wind({ ...field, units });
+      } else {
+        const targets = {};
+        for (const [key, factor] of [['radius', L], ['max_outflow', S], ['max_outflow_altitude', L], ['outflow_depth', L], ['x_center', L]]) {
+          if (Number.isFinite(field[key])) targets[key] = field[key] * factor;
+        }
+        made = fields.make_microburst(targets);
+        note = `Oseguera–Bowles microburst, sampled in the browser. ${note}`;
+      }
+    } catch (error) {
+      if (token !== wind_draw_token) return;
+      figure.hidden = false;
+      clear_svg(svg, `The wind field could not be read: ${error.message || error}`);
+      return;
+    }
+    figure.hidden = false;
+    if (made.error) { clear_svg(svg, `Not drawn: ${made.error}`); $('#wind-plot-source').textContent = ''; return; }
+    const spec = { model: made.model, units };
+    const sweep = doc.sweep;
+    if (sweep && sweep.type === 'flight') {
+      const xs = sweep_stations(sweep.x);
+      const altitudes = Array.isArray(sweep.altitudes) ? sweep.altitudes.filter(Number.isFinite) : [];
+      if (xs.length) spec.paths = altitudes.map((altitude) => ({ altitude, xs }));
+    } else {
+      const station = onset.station || {};
+      const chord = Number.isFinite(onset.chord) ? onset.chord : DEFAULT_CHORD_M / L;
+      const size = doc.domain && Number.isFinite(doc.domain.size) ? doc.domain.size : Number(WIND_FIELD_DEFAULT_SIZE);
+      spec.station = {
+        x: Number.isFinite(station.x) ? station.x : 0,
+        altitude: Number.isFinite(station.altitude) ? station.altitude : (250 * 0.3048) / L,
+        square: size * chord,
+      };
+    }
+    const drawn = fields.draw_wind_map(svg, spec);
+    svg.dataset.arrows = String(drawn.arrows);
+    svg.dataset.paths = String(drawn.paths);
+    $('#wind-plot-source').textContent = note.trim();
+  }
+
+  let redraw_timer = null;
+
+  // Redraws what follows the form (the wind field and the JSON preview) once
+  // the edits pause.
+  function schedule_form_redraw() {
+    clearTimeout(redraw_timer);
+    redraw_timer = setTimeout(() => {
+      const { doc } = build_case();
+      $('#case-json').textContent = JSON.stringify(doc, null, 2);
+      draw_wind_for_case(doc).catch(() => {});
+    }, REDRAW_MS);
+  }
+
+  // Fills the stored-field list (newest first), keeping the selection, or
+  // selecting `select_id` when given.
+  async function refresh_windfields(select_id) {
+    const select = $('#windfield-id');
+    const response = await api('GET', `/v1/windfields?limit=${WINDFIELDS_LIMIT}`);
+    if (response.status !== 200 || !response.body || !Array.isArray(response.body.items)) {
+      select.replaceChildren(new Option(`(the list could not be read: HTTP ${response.status})`, ''));
+      return;
+    }
+    const keep = select_id || select.value;
+    const options = response.body.items.map((item) => {
+      const units = item.units || {};
+      const label = `${item.name || item.id} — ${item.nx} × ${item.nz}, ${units.length || 'm'}, ${units.speed || 'm/s'}`;
+      return new Option(label, String(item.id));
+    });
+    if (options.length === 0) options.push(new Option('(none stored yet: upload one below)', ''));
+    select.replaceChildren(...options);
+    if (keep && options.some((option) => option.value === keep)) select.value = keep;
+    select.dataset.loaded = 'true';
+  }
+
+  // Sends the chosen file to POST /v1/windfields: JSON as it is (a name
+  // typed here replaces the file's), CSV with its units and name in the
+  // query. On success the new field is listed and selected.
+  async function upload_windfield() {
+    const error = $('#err-windfield-upload');
+    const status = $('#upload-status');
+    error.hidden = true;
+    error.textContent = '';
+    const input = $('#windfield-file');
+    const file = input.files && input.files[0];
+    if (!file) {
+      error.textContent = 'Choose a CSV or JSON file first.';
+      error.hidden = false;
+      input.focus();
+      return;
+    }
+    const button = $('#windfield-upload');
+    button.disabled = true;
+    status.textContent = `Uploading ${file.name}…`;
+    try {
+      let text = await file.text();
+      const name = $('#upload-name').value.trim();
+      const is_json = /\.json$/i.test(file.name) || file.type.includes('json') || text.trimStart().startsWith('{');
+      let response;
+      if (is_json) {
+        if (name) {
+          try { text = JSON.stringify({ ...JSON.parse(text), name }); } catch { /* the server reports the syntax */ }
+        }
+        response = await api('POST', '/v1/windfields', text, 'application/json');
+      } else {
+        const query = new URLSearchParams({ length: $('#upload-length').value, speed: $('#upload-speed').value,
+          name: name || file.name.replace(/\.[^.]*$/, '') });
+        response = await api('POST', `/v1/windfields?${query}`, text, 'text/csv');
+      }
+      if (response.status !== 201 && response.status !== 200) {
+        status.textContent = '';
+        const body = response.body && typeof response.body === 'object' ? response.body : {};
+        const lines = (Array.isArray(body.errors) ? body.errors : []).map((e) => {
+          const pointer = String(e.pointer ?? '');
+          const line = /^\/csv\/line\/(\d+)/.exec(pointer);
+          return `${line ? `line ${line[1]}` : pointer || 'file'}: ${e.message ?? 'is invalid'}`;
+        });
+        if (lines.length === 0) lines.push(body.detail || body.title || `HTTP ${response.status}`);
+        error.textContent = '';
+        lines.slice(0, 8).forEach((text_line, k) => {
+          if (k) error.append(document.createElement('br'));
+          error.append(text_line);
+        });
+        error.prepend(`${body.title || `The file was not accepted (HTTP ${response.status})`}: `);
+        error.hidden = false;
+        input.setAttribute('aria-invalid', 'true');
+        return;
+      }
+      input.removeAttribute('aria-invalid');
+      const stored = response.body || {};
+      status.textContent = `Stored “${stored.name || stored.id}” (${stored.nx} × ${stored.nz} nodes) as ${stored.id}.`;
+      $('#wind-source').value = 'stored';
+      update_visibility();
+      await refresh_windfields(String(stored.id));
+      clear_field_error($('#windfield-id'));
+      schedule_form_redraw();
+    } catch (failure) {
+      status.textContent = '';
+      error.textContent = `Upload failed: ${failure && failure.message ? failure.message : failure}`;
+      error.hidden = false;
+    } finally {
+      button.disabled = false;
+    }
   }
 
   // ------------------------------------------------------------ following a job
@@ -583,7 +1011,19 @@
     const words = [`Job ${job.id}: ${status}`];
     const progress = job.progress || null;
     const bar = $('#progress');
-    if (status === 'running' && progress && Number.isFinite(progress.iteration)) {
+    if (status === 'running' && progress && Number.isFinite(progress.done) && Number.isFinite(progress.total)) {
+      // A sweep: stations or angles done of all.
+      words.push(`${progress.done} of ${progress.total} ${progress.unit || 'solves'} done`);
+      if (progress.total > 0) {
+        bar.max = progress.total;
+        bar.value = Math.min(progress.done, progress.total);
+      } else {
+        bar.removeAttribute('value');
+      }
+      bar.hidden = false;
+      bar.dataset.done = String(progress.done);
+      bar.dataset.total = String(progress.total);
+    } else if (status === 'running' && progress && Number.isFinite(progress.iteration)) {
       let text = `iteration ${progress.iteration}`;
       if (Number.isFinite(progress.residual)) text += `, max |Δγ| ${progress.residual.toExponential(2)}`;
       words.push(text);
@@ -602,6 +1042,11 @@
       bar.hidden = true;
     }
     if (status === 'failed' && job.error) words.push(error_text(job.error));
+    if (job.cancel_requested && !TERMINAL.has(status)) words.push('cancel requested');
+    const cancel = $('#cancel');
+    cancel.hidden = TERMINAL.has(status);
+    cancel.disabled = Boolean(job.cancel_requested);
+    cancel.dataset.href = link_href(job.links, 'cancel', `/v1/jobs/${encodeURIComponent(job.id)}/cancel`);
     if (Number.isFinite(job.attempts) && job.attempts > 1) words.push(`attempt ${job.attempts}`);
     const element = $('#status');
     element.textContent = words.join(' — ');
@@ -624,6 +1069,7 @@
       if (response.status !== 200 || typeof response.body !== 'object') {
         show_problem(response, `Reading job ${job_id}`);
         $('#progress').hidden = true;
+        $('#cancel').hidden = true;
         return;
       }
       job = response.body;
@@ -657,6 +1103,20 @@
     mark_selected_row(job_id);
   }
 
+  // Asks the server to cancel the job being followed; the poll shows when it
+  // has stopped (between stations or angles for a sweep).
+  async function cancel_job() {
+    const button = $('#cancel');
+    const href = button.dataset.href;
+    if (!href) return;
+    button.disabled = true;
+    const response = await api('POST', href);
+    if (response.status !== 200 && response.status !== 202) {
+      button.disabled = false;
+      show_problem(response, 'Canceling the job');
+    }
+  }
+
   async function submit_case(event) {
     event.preventDefault();
     clear_errors();
@@ -671,6 +1131,7 @@
     button.disabled = true;
     follow_token += 1;  // stop following any earlier job
     clear_result('Solving…');
+    $('#cancel').hidden = true;
     $('#status').textContent = 'Submitting…';
     $('#status').dataset.state = 'submitting';
     try {
@@ -792,16 +1253,42 @@
   function init() {
     const form = $('#case-form');
     form.addEventListener('submit', submit_case);
-    form.addEventListener('input', (event) => clear_field_error(event.target));
-    form.addEventListener('change', (event) => {
-      if (event.target.id === 'airfoil-kind') apply_joukowski_preset();
-      update_visibility();
+    form.addEventListener('input', (event) => {
+      clear_field_error(event.target);
+      schedule_form_redraw();
     });
+    form.addEventListener('change', (event) => {
+      const target = event.target;
+      if (target.id === 'airfoil-kind') apply_joukowski_preset();
+      if (target.id === 'onset-type') apply_domain_default(target.value);
+      if (target.id === 'wind-length' || target.id === 'wind-speed') {
+        convert_units(target.id === 'wind-length' ? 'length' : 'speed', target.dataset.previous, target.value);
+        target.dataset.previous = target.value;
+      }
+      if (target.id === 'wind-source' && target.value === 'stored' && !$('#windfield-id').dataset.loaded) {
+        refresh_windfields().catch(() => {});
+      }
+      update_visibility();
+      schedule_form_redraw();
+    });
+    const remember_units = () => {
+      for (const select of [$('#wind-length'), $('#wind-speed')]) select.dataset.previous = select.value;
+    };
     $('#reset-defaults').addEventListener('click', () => {
       form.reset();
+      remember_units();
       clear_errors();
       update_visibility();
+      schedule_form_redraw();
     });
+    remember_units();
+    $('#refresh-windfields').addEventListener('click', () => refresh_windfields().catch(() => {}));
+    $('#windfield-upload').addEventListener('click', upload_windfield);
+    $('#cancel').addEventListener('click', () => cancel_job().catch((error) => show_general_error('Network error', [String(error)])));
+    $('#flow-zoom').addEventListener('change', () => { if (shown_result) draw_flow(shown_result.result); });
+    for (const anchor of [$('#table-csv'), $('#plot-svg')]) {
+      anchor.addEventListener('click', (event) => open_api_link(event).catch((error) => show_general_error('Network error', [String(error)])));
+    }
     $('#dat-file').addEventListener('change', async (event) => {
       const file = event.target.files && event.target.files[0];
       if (!file) return;
@@ -812,6 +1299,8 @@
     update_visibility();
     clear_result('Submit a case to see its pressure distribution.');
     refresh_jobs();
+    refresh_windfields().catch(() => {});
+    schedule_form_redraw();
     setInterval(() => { if (document.visibilityState === 'visible') refresh_jobs(); }, JOBS_REFRESH_MS);
   }
 
