@@ -38,6 +38,7 @@
 #include <charconv>
 #include <cstdio>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -55,6 +56,7 @@
 #include <valijson/validator.hpp>
 
 #include "contract/assets.hpp"
+#include "contract/windfield_detail.hpp"
 
 #ifndef SHEARFOIL_VERSION
 #define SHEARFOIL_VERSION "0.0.0-unknown"
@@ -161,6 +163,17 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+// The string constant of a branch's "type" property, if it has one.
+std::optional<std::string> discriminator(const json& branch) {
+  auto props = branch.find("properties");
+  if (props == branch.end() || !props->is_object()) return std::nullopt;
+  auto t = props->find("type");
+  if (t == props->end() || !t->is_object()) return std::nullopt;
+  auto c = t->find("const");
+  if (c == t->end() || !c->is_string()) return std::nullopt;
+  return c->get<std::string>();
+}
+
 // ---------------------------------------------------------------- schemas
 
 // A schema node with its $ref chain followed, and its JSON pointer in the
@@ -175,22 +188,57 @@ struct schema_ref {
 // for every oneOf branch, keyed by the branch's pointer. Branch schemas are
 // only needed to explain an error, and building them all costs ~5 ms (each
 // wraps the whole document), so they are built on first use, under a lock.
+//
+// Lazy parts. A schema node marked "x-shearfoil-lazy": true (a property, or a
+// oneOf branch with a "type" discriminator) is left out of the schema that
+// validates documents which do not use it: the wind_field onset and the
+// sweeps nearly double the case schema, and a plain case should not pay for
+// parsing them (`shearfoil solve` is one process per case). Such documents are
+// validated against a copy of the schema with the marked properties removed
+// and the marked branches replaced by {"not": {}} (branch indices, and so
+// branch pointers, stay the same); a document that uses a marked part (has
+// the property, or the branch's discriminator) gets the whole schema, built
+// on first use. Either way rules and defaults are written from the whole
+// schema's JSON, so messages list every alternative.
 class schema_set {
  public:
   explicit schema_set(std::string_view asset_path) {
     auto text = find_asset(asset_path);
     if (!text) throw std::runtime_error("embedded schema not found: " + std::string(asset_path));
     doc_ = json::parse(*text);  // a build bug if this throws
-    populate(doc_, root_);
-    collect_branches(doc_, "");
+    collect_lazy(doc_, "", {});
+    if (lazy_.empty()) {
+      populate(doc_, root_);
+    } else {
+      json pruned = doc_;
+      for (const auto& l : lazy_) {
+        json& node = pruned.at(json::json_pointer(l.schema_pointer));
+        if (l.discriminator.empty()) pruned.at(json::json_pointer(l.parent_pointer)).erase(l.property);
+        else node = json{{"not", json::object()}};
+      }
+      populate(pruned, root_);
+    }
   }
   schema_set(const schema_set&) = delete;
   schema_set& operator=(const schema_set&) = delete;
 
   const json& doc() const { return doc_; }
-  const valijson::Schema& root() const { return root_; }
+
+  // The valijson schema to validate `document` with: the one without the lazy
+  // parts unless the document uses one of them.
+  const valijson::Schema& root_for(const json& document) const {
+    if (lazy_.empty() || !uses_lazy_part(document)) return root_;
+    std::lock_guard lock(full_mutex_);
+    if (!full_) {
+      auto schema = std::make_unique<valijson::Schema>();
+      populate(doc_, *schema);
+      full_ = std::move(schema);
+    }
+    return *full_;
+  }
+
   const valijson::Schema* branch(const std::string& pointer) const {
-    if (!branch_pointers_.count(pointer)) return nullptr;
+    if (!is_branch(pointer)) return nullptr;
     std::lock_guard lock(branch_mutex_);
     auto it = branches_.find(pointer);
     if (it != branches_.end()) return it->second.get();
@@ -219,36 +267,102 @@ class schema_set {
   schema_ref root_ref() const { return resolve(doc_, ""); }
 
  private:
+  // A lazy part: at document path `path`, either the property `property`
+  // (discriminator empty) or a oneOf branch chosen by "type": discriminator.
+  struct lazy_part {
+    std::string schema_pointer;  // the marked node
+    std::string parent_pointer;  // its "properties" object (for a property)
+    std::string property;
+    std::string discriminator;
+    tokens path;                 // where in a document the part applies
+  };
+
   static void populate(const json& document, valijson::Schema& schema) {
     valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
     valijson::adapters::NlohmannJsonAdapter adapter(document);
     parser.populateSchema(adapter, schema);
   }
 
-  // Every oneOf branch becomes a schema of its own (on first use, in branch()):
-  // a wrapper document that carries the whole schema (so that
-  // "#/definitions/..." references resolve) and refers to the branch. Here the
-  // branches' pointers are only collected.
-  void collect_branches(const json& node, const std::string& pointer) {
-    if (node.is_object()) {
-      for (auto it = node.begin(); it != node.end(); ++it) {
-        const std::string& key = it.key();
-        if (key == "default" || key == "examples" || key == "const" || key == "enum") continue;
-        std::string child = pointer + "/" + escape_token(key);
-        if (key == "oneOf" && it->is_array()) {
-          for (std::size_t i = 0; i < it->size(); ++i) branch_pointers_.insert(child + "/" + std::to_string(i));
-        }
-        collect_branches(*it, child);
+  static bool marked(const json& node) {
+    auto it = node.find("x-shearfoil-lazy");
+    return it != node.end() && it->is_boolean() && it->get<bool>();
+  }
+
+  // Finds the marks along "properties" (top level of the document only goes
+  // as deep as properties nest; definitions reached through $ref are not
+  // followed, so marks belong on the referring node).
+  void collect_lazy(const json& node, const std::string& pointer, const tokens& path) {
+    if (!node.is_object()) return;
+    if (auto one_of = node.find("oneOf"); one_of != node.end() && one_of->is_array()) {
+      for (std::size_t i = 0; i < one_of->size(); ++i) {
+        const json& b = (*one_of)[i];
+        if (!b.is_object() || !marked(b)) continue;
+        const std::string p = pointer + "/oneOf/" + std::to_string(i);
+        auto d = discriminator(*resolve(b, p).node);
+        if (!d) throw std::runtime_error("schema: a lazy oneOf branch needs a \"type\" discriminator at " + p);
+        lazy_.push_back({p, {}, {}, *d, path});
       }
-    } else if (node.is_array()) {
-      for (std::size_t i = 0; i < node.size(); ++i)
-        collect_branches(node[i], pointer + "/" + std::to_string(i));
+    }
+    auto props = node.find("properties");
+    if (props == node.end() || !props->is_object()) return;
+    for (auto it = props->begin(); it != props->end(); ++it) {
+      const std::string p = pointer + "/properties/" + escape_token(it.key());
+      tokens child = path;
+      child.push_back(it.key());
+      if (it->is_object() && marked(*it)) {
+        lazy_.push_back({p, pointer + "/properties", it.key(), {}, path});
+        continue;
+      }
+      collect_lazy(*it, p, child);
+    }
+  }
+
+  static const json* at_path(const json& document, const tokens& path) {
+    const json* v = &document;
+    for (const auto& t : path) {
+      if (!v->is_object()) return nullptr;
+      auto it = v->find(t);
+      if (it == v->end()) return nullptr;
+      v = &*it;
+    }
+    return v;
+  }
+
+  bool uses_lazy_part(const json& document) const {
+    for (const auto& l : lazy_) {
+      const json* v = at_path(document, l.path);
+      if (!v || !v->is_object()) continue;
+      if (l.discriminator.empty()) {
+        if (v->contains(l.property)) return true;
+      } else if (auto t = v->find("type"); t != v->end() && t->is_string() && t->get<std::string>() == l.discriminator) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Whether `pointer` names a oneOf branch of the schema ("/.../oneOf/2").
+  bool is_branch(const std::string& pointer) const {
+    const auto slash = pointer.rfind('/');
+    if (slash == std::string::npos || slash < 6 || pointer.compare(slash - 6, 6, "/oneOf") != 0) return false;
+    std::size_t index = 0;
+    const char* first = pointer.data() + slash + 1;
+    const char* last = pointer.data() + pointer.size();
+    auto r = std::from_chars(first, last, index);
+    if (r.ec != std::errc() || r.ptr != last || first == last) return false;
+    try {
+      const json& list = doc_.at(json::json_pointer(pointer.substr(0, slash)));
+      return list.is_array() && index < list.size();
+    } catch (const json::exception&) {
+      return false;
     }
   }
 
   json doc_;
   valijson::Schema root_;
-  std::set<std::string> branch_pointers_;
+  std::vector<lazy_part> lazy_;
+  mutable std::mutex full_mutex_;
+  mutable std::unique_ptr<valijson::Schema> full_;
   mutable std::mutex branch_mutex_;
   mutable std::map<std::string, std::unique_ptr<valijson::Schema>> branches_;
 };
@@ -404,17 +518,6 @@ std::string alternative_text(const json& branch) {
   }
   if (auto it = branch.find("type"); it != branch.end() && it->is_string()) return "a " + it->get<std::string>();
   return "a value";
-}
-
-// The string constant of a branch's "type" property, if it has one.
-std::optional<std::string> discriminator(const json& branch) {
-  auto props = branch.find("properties");
-  if (props == branch.end() || !props->is_object()) return std::nullopt;
-  auto t = props->find("type");
-  if (t == props->end() || !t->is_object()) return std::nullopt;
-  auto c = t->find("const");
-  if (c == t->end() || !c->is_string()) return std::nullopt;
-  return c->get<std::string>();
 }
 
 // ---------------------------------------------------------------- diagnostics
@@ -744,7 +847,7 @@ std::vector<field_error> to_field_errors(const std::vector<diag>& diags) {
 std::vector<diag> explain_document(const schema_set& s, const json& document) {
   std::vector<diag> diags;
   try {
-    explainer(s).explain(s.root(), s.root_ref(), document, {}, diags);
+    explainer(s).explain(s.root_for(document), s.root_ref(), document, {}, diags);
   } catch (const std::exception& e) {
     // valijson is not expected to throw on any document; if it does, the
     // document is still rejected, with the reason.
@@ -755,13 +858,48 @@ std::vector<diag> explain_document(const schema_set& s, const json& document) {
 
 // ---------------------------------------------------------------- defaults
 
+// Whether a valid `value` can only be the branch `b`: its JSON type fits, its
+// "type" discriminator (if any) matches, its required properties are present
+// and (for additionalProperties false) it has no property the branch lacks.
+bool plausible_branch(const json& b, const json& value) {
+  if (!type_compatible(b, value)) return false;
+  if (auto c = b.find("const"); c != b.end()) return *c == value;
+  if (!value.is_object()) return true;
+  if (auto d = discriminator(b)) {
+    auto t = value.find("type");
+    if (t == value.end() || !t->is_string() || t->get<std::string>() != *d) return false;
+  }
+  if (auto r = b.find("required"); r != b.end() && r->is_array())
+    for (const auto& k : *r)
+      if (k.is_string() && !value.contains(k.get<std::string>())) return false;
+  auto add = b.find("additionalProperties");
+  auto props = b.find("properties");
+  if (add != b.end() && add->is_boolean() && !add->get<bool>() && props != b.end() && props->is_object())
+    for (auto it = value.begin(); it != value.end(); ++it)
+      if (!props->contains(it.key())) return false;
+  return true;
+}
+
 // Fills every "default" of the schema into `value` (which is valid), taking
-// for a oneOf the branch that the value satisfies.
+// for a oneOf the branch that the value satisfies: the one branch that fits
+// it structurally (plausible_branch), so that no branch schema need be built
+// for a valid case; only if that is ambiguous, the first branch it validates
+// against.
 void fill_defaults(const schema_set& s, const schema_ref& node, json& value) {
   const json& n = *node.node;
   if (!n.is_object()) return;
   if (auto one_of = n.find("oneOf"); one_of != n.end() && one_of->is_array()) {
+    std::vector<std::size_t> fits;
     for (std::size_t i = 0; i < one_of->size(); ++i) {
+      std::string p = node.pointer + "/oneOf/" + std::to_string(i);
+      if (plausible_branch(*s.resolve((*one_of)[i], p).node, value)) fits.push_back(i);
+    }
+    if (fits.size() == 1) {
+      std::string p = node.pointer + "/oneOf/" + std::to_string(fits[0]);
+      fill_defaults(s, s.resolve((*one_of)[fits[0]], p), value);
+      return;
+    }
+    for (std::size_t i : fits) {
       std::string p = node.pointer + "/oneOf/" + std::to_string(i);
       const valijson::Schema* schema = s.branch(p);
       if (schema && validates(*schema, value)) {
@@ -1108,11 +1246,198 @@ json numbers(const std::vector<double>& v) {
   return a;
 }
 
+// ---------------------------------------------------------------- wind fields and sweeps
+
+// A value given in the case's units (SI default `si`, e.g. 250 ft as 76.2 m)
+// written into `obj[key]` unless present: exactly the default when the unit
+// is the one it is stated in, converted otherwise.
+void default_in_units(json& obj, const char* key, double value_m, double value_ft, bool feet) {
+  if (!obj.contains(key)) obj[key] = feet ? value_ft : value_m;
+}
+
+double metres(const json& v, double factor) { return v.get<double>() * factor; }
+
+// solver messages "microburst.radius: must be > 0" -> (radius, rule).
+std::pair<std::string, std::string> split_solver_message(const std::string& m) {
+  auto colon = m.find(": ");
+  std::string field = colon == std::string::npos ? std::string() : m.substr(0, colon);
+  std::string rule = colon == std::string::npos ? m : m.substr(colon + 2);
+  if (auto dot = field.rfind('.'); dot != std::string::npos) field = field.substr(dot + 1);
+  return {field, rule};
+}
+
+// The wind_field onset of a schema-valid, default-filled case: fills the
+// unit-dependent defaults into `onset` (the normalized onset) and builds the
+// SI wind model. Appends errors (at /onset/...) instead when it cannot.
+std::optional<wind_onset> check_wind_onset(json& onset, const windfield_resolver& resolver, std::vector<diag>& out) {
+  wind_onset w;
+  const json& units = onset.at("units");
+  w.length_name = units.at("length").get<std::string>();
+  w.speed_name = units.at("speed").get<std::string>();
+  detail::length_unit_of(w.length_name, w.length);
+  detail::speed_unit_of(w.speed_name, w.speed);
+  const bool feet = w.length == solver::length_unit::ft;
+  const double lf = solver::to_metres(w.length), sf = solver::to_metres_per_second(w.speed);
+  // Speeds stated in m/s, converted to the case's speed unit for the echo.
+  auto speed_default = [&](json& obj, const char* key, double mps) {
+    if (obj.contains(key)) return;
+    if (w.speed == solver::speed_unit::m_per_s) obj[key] = mps;
+    else obj[key] = mps / sf;
+  };
+
+  default_in_units(onset, "chord", 3.048, 10.0, feet);
+  speed_default(onset, "airspeed", 100.0);
+  json& st = onset["station"];
+  if (!st.is_object()) st = json::object();
+  default_in_units(st, "x", 0.0, 0.0, feet);
+  default_in_units(st, "altitude", 76.2, 250.0, feet);
+  w.chord = metres(onset.at("chord"), lf);
+  w.airspeed = onset.at("airspeed").get<double>() * sf;
+  w.station_x_given = st.at("x").get<double>();
+  w.station_altitude_given = st.at("altitude").get<double>();
+  w.station = {w.station_x_given * lf, w.station_altitude_given * lf};
+  w.direction = onset.at("direction").get<std::string>() == "-x" ? -1 : +1;
+  w.rule = onset.at("interpolation").get<std::string>() == "four_corner" ? solver::interpolation::four_corner
+                                                                          : solver::interpolation::bilinear;
+  w.model_kind = onset.at("model").get<std::string>() == "uniform_center" ? solver::station_model::uniform_center
+                                                                           : solver::station_model::rotational;
+
+  json& field = onset["field"];
+  const std::string type = field.at("type").get<std::string>();
+  if (type == "microburst") {
+    const solver::microburst_targets d{};
+    auto length_default = [&](const char* key, double m) {
+      if (!field.contains(key)) field[key] = feet ? m / solver::metres_per_foot : m;
+    };
+    length_default("radius", d.radius);
+    speed_default(field, "max_outflow", d.max_outflow);
+    length_default("max_outflow_altitude", d.max_outflow_altitude);
+    length_default("outflow_depth", d.outflow_depth);
+    length_default("x_center", d.x_center);
+    solver::microburst_targets t;
+    t.radius = metres(field.at("radius"), lf);
+    t.max_outflow = field.at("max_outflow").get<double>() * sf;
+    t.max_outflow_altitude = metres(field.at("max_outflow_altitude"), lf);
+    t.outflow_depth = metres(field.at("outflow_depth"), lf);
+    t.x_center = metres(field.at("x_center"), lf);
+    try {
+      w.model = std::make_shared<const solver::wind_model>(solver::make_microburst(t));
+    } catch (const std::exception& e) {
+      auto [name, rule] = split_solver_message(e.what());
+      if (name.empty() || !field.contains(name)) name = "max_outflow_altitude";
+      if (name == "max_outflow_altitude") rule = "must be below outflow_depth (" + value_text(field.at("outflow_depth")) + ")";
+      out.push_back({{"onset", "field", name}, rule});
+      return std::nullopt;
+    }
+  } else {
+    solver::gridded_wind g;
+    if (type == "grid") {
+      std::vector<field_error> errors;
+      detail::check_grid_members(field, "/onset/field", errors);
+      for (auto& e : errors) {
+        tokens path;
+        for (std::size_t a = 1; a <= e.pointer.size();) {
+          std::size_t b = e.pointer.find('/', a);
+          if (b == std::string::npos) b = e.pointer.size();
+          path.push_back(e.pointer.substr(a, b - a));
+          a = b + 1;
+        }
+        out.push_back({path, e.message});
+      }
+      if (!errors.empty()) return std::nullopt;
+      g = detail::grid_of(field);
+      g.convert_to_si(w.length, w.speed);
+    } else {  // stored
+      const std::string id = field.at("id").get<std::string>();
+      if (!resolver) {
+        out.push_back({{"onset", "field", "id"}, "stored wind fields need the service"});
+        return std::nullopt;
+      }
+      std::optional<json> stored;
+      try {
+        stored = resolver(id);
+      } catch (const std::exception& e) {
+        out.push_back({{"onset", "field", "id"}, "the wind field could not be read: " + printable(e.what(), 200)});
+        return std::nullopt;
+      }
+      if (!stored) {
+        out.push_back({{"onset", "field", "id"}, "no wind field with this id"});
+        return std::nullopt;
+      }
+      parsed_windfield doc = parse_windfield(*stored);
+      if (!doc.errors.empty()) {
+        out.push_back({{"onset", "field", "id"}, "the stored wind field is not usable: " + summarize(doc.errors)});
+        return std::nullopt;
+      }
+      g = gridded_wind_from_document(doc.normalized);
+    }
+    if (std::string e = g.validate(); !e.empty()) {
+      out.push_back({{"onset", "field"}, e});
+      return std::nullopt;
+    }
+    w.model = std::make_shared<const solver::wind_model>(std::move(g));
+  }
+  return w;
+}
+
+// The angles of a polar: a list, or from..to by step (to included when it
+// lands on a step within 1e-9 step).
+std::optional<std::vector<double>> polar_angles(const json& a, std::vector<diag>& out) {
+  std::vector<double> alphas;
+  if (a.is_array()) {
+    for (const auto& v : a) alphas.push_back(v.get<double>());
+    return alphas;
+  }
+  const double from = a.at("from").get<double>(), to = a.at("to").get<double>(), step = a.at("step").get<double>();
+  if (to < from) {
+    out.push_back({{"sweep", "alpha_deg", "to"}, "must be ≥ from (" + value_text(a.at("from")) + ")"});
+    return std::nullopt;
+  }
+  const double steps = std::floor((to - from) / step + 1e-9);
+  if (steps + 1 > 721) {
+    out.push_back({{"sweep", "alpha_deg", "step"},
+                   "gives " + number_text(steps + 1) + " angles from " + value_text(a.at("from")) + " to " +
+                       value_text(a.at("to")) + "; at most 721"});
+    return std::nullopt;
+  }
+  const int n = static_cast<int>(steps) + 1;
+  for (int i = 0; i < n; ++i) alphas.push_back(from + i * step);
+  if (std::abs(alphas.back() - to) <= 1e-9 * step) alphas.back() = to;
+  return alphas;
+}
+
+// The flight path: x as a list or {from, to, count}, converted to m.
+void flight_path(const json& sweep, double lf, sweep_plan& plan) {
+  const json& x = sweep.at("x");
+  if (x.is_array()) {
+    for (const auto& v : x) plan.x_given.push_back(v.get<double>());
+  } else {
+    const double from = x.at("from").get<double>(), to = x.at("to").get<double>();
+    const int count = x.at("count").get<int>();
+    for (int i = 0; i < count; ++i)
+      plan.x_given.push_back(count == 1 ? from : i + 1 == count ? to : from + (to - from) * i / (count - 1));
+  }
+  for (const auto& v : sweep.at("altitudes")) plan.altitudes_given.push_back(v.get<double>());
+  for (double v : plan.x_given) plan.x.push_back(v * lf);
+  for (double v : plan.altitudes_given) plan.altitudes.push_back(v * lf);
+  plan.compare_uniform = sweep.at("compare_uniform").get<bool>();
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- public API
 
-parsed_case parse_case(const json& submitted) {
+const char* to_string(case_kind kind) {
+  switch (kind) {
+    case case_kind::single: return "single";
+    case case_kind::station: return "station";
+    case case_kind::polar: return "polar";
+    case case_kind::flight: return "flight";
+  }
+  return "single";
+}
+
+parsed_case parse_case(const json& submitted, const windfield_resolver& resolver) {
   parsed_case result;
   const schema_set& s = case_schemas();
   const json document = integral_floats_as_integers(submitted);
@@ -1123,12 +1448,49 @@ parsed_case parse_case(const json& submitted) {
   }
 
   json normalized = document;
+  const bool wind = has_type(document.at("onset"), "wind_field");
+  if (wind) {
+    // The seed's 50-chord square is the default with a wind field.
+    json& dom = normalized["domain"];
+    if (!dom.is_object()) dom = json::object();
+    if (!dom.contains("size")) dom["size"] = 50;
+  }
   fill_defaults(s, s.root_ref(), normalized);
 
   solver::solve_case c;
   auto shape = check_airfoil(document, normalized, diags);
   auto panels = check_panels(document, normalized, diags);
   check_domain(document, normalized, diags);
+  std::optional<wind_onset> onset_wind;
+  if (wind) {
+    if (document.contains("draft"))
+      diags.push_back({{"draft"}, "is not allowed with a wind_field onset (the field carries its own vertical wind)"});
+    onset_wind = check_wind_onset(normalized["onset"], resolver, diags);
+  }
+  sweep_plan plan;
+  case_kind kind = wind ? case_kind::station : case_kind::single;
+  if (normalized.contains("sweep")) {
+    const json& sw = normalized.at("sweep");
+    if (sw.at("type").get<std::string>() == "polar") {
+      kind = case_kind::polar;
+      if (auto a = polar_angles(sw.at("alpha_deg"), diags)) plan.alphas_deg = std::move(*a);
+    } else {
+      kind = case_kind::flight;
+      if (!wind) {
+        diags.push_back({{"sweep", "type"}, "a flight sweep needs a wind_field onset"});
+      } else {
+        const solver::length_unit lu =
+            normalized.at("onset").at("units").at("length").get<std::string>() == "ft" ? solver::length_unit::ft
+                                                                                       : solver::length_unit::m;
+        flight_path(sw, solver::to_metres(lu), plan);
+        const std::size_t total = plan.x.size() * plan.altitudes.size();
+        if (total > 2000)
+          diags.push_back({{"sweep"}, "at most 2000 stations x altitudes in all (" + std::to_string(plan.x.size()) +
+                                          " x " + std::to_string(plan.altitudes.size()) + " = " +
+                                          std::to_string(total) + ")"});
+      }
+    }
+  }
   if (!diags.empty()) {
     result.errors = to_field_errors(diags);
     return result;
@@ -1136,7 +1498,7 @@ parsed_case parse_case(const json& submitted) {
   c.shape = std::move(*shape);
   c.panels = *panels;
   c.alpha_deg = normalized.at("alpha_deg").get<double>();
-  c.onset = onset_of(normalized.at("onset"));
+  if (!wind) c.onset = onset_of(normalized.at("onset"));
   if (normalized.contains("draft")) c.vertical_draft = draft_of(normalized.at("draft"));
   const json& dom = normalized.at("domain");
   c.grid_domain.size = dom.at("size").get<double>();
@@ -1153,6 +1515,9 @@ parsed_case parse_case(const json& submitted) {
 
   result.value = std::move(c);
   result.normalized = std::move(normalized);
+  result.kind = kind;
+  result.wind = std::move(onset_wind);
+  result.sweep = std::move(plan);
   return result;
 }
 

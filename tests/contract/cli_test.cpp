@@ -173,7 +173,7 @@ TEST_F(Cli, BadInputIsOneLineNamingFieldAndRule) {
       {"unknown airfoil type", R"({"airfoil": {"type": "naca6"}})",
        "shearfoil: invalid case: /airfoil/type: must be one of naca4, joukowski, coordinates"},
       {"unknown onset type", R"({"onset": {"type": "vortex"}})",
-       "shearfoil: invalid case: /onset/type: must be one of uniform, linear_shear, gaussian"},
+       "shearfoil: invalid case: /onset/type: must be one of uniform, linear_shear, gaussian, wind_field"},
       {"odd panels", R"({"panels": 101})",
        "shearfoil: invalid case: /panels: must be an even integer between 4 and 2000"},
       {"absurd panels", R"({"panels": 1000000000})",
