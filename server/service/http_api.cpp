@@ -730,6 +730,13 @@ class api {
   }
 
   std::optional<cp_distribution> read_cp(Response& res, std::int64_t id, nlohmann::json* result_out = nullptr) {
+    if (auto record = c_.store.get(id); record && is_sweep_kind(record->kind)) {
+      const std::string self = "/v1/jobs/" + std::to_string(id);
+      write_problem(res, {404, "not-a-single-case", "Not a single case",
+                          "this job is a " + record->kind + " sweep; its rows are in " + self + "/table",
+                          {{"kind", record->kind}, {"table", self + "/table"}}});
+      return std::nullopt;
+    }
     auto text = finished_result(res, id);
     if (!text) return std::nullopt;
     auto result = nlohmann::json::parse(*text, nullptr, false);

@@ -69,7 +69,7 @@ std::string render_plot_svg(const plot_figure& f) {
   // legend to the right of them.
   const double left = 84, plot_width = 560, legend_width = 170;
   const double top = f.subtitle.empty() ? 48 : 64, panel_height = 240, gap = 56, bottom_margin = 56;
-  const double width = left + plot_width + 24 + legend_width;
+  const double width = left + plot_width + 24 + legend_width + 12;
   const std::size_t n_panels = std::max<std::size_t>(f.panels.size(), 1);
   const double height = top + n_panels * panel_height + (n_panels - 1) * gap + bottom_margin;
   const double right = left + plot_width;
@@ -235,7 +235,6 @@ std::string airfoil_label(const nlohmann::json& c) {
 
 const char* const prime = "\xE2\x80\xB2";   // U+2032
 const char* const alpha = "\xCE\xB1";       // U+03B1
-const char* const em_dash = "\xE2\x80\x94";  // U+2014
 
 }  // namespace
 
@@ -263,7 +262,6 @@ std::optional<plot_figure> sweep_figure(const nlohmann::json& result, const std:
     subtitle += part;
   };
   add(airfoil);
-  if (result.value("status", std::string("ok")) == "canceled") add("canceled: partial table");
 
   if (kind == "flight") {
     const auto x = column(table, "x"), alt = column(table, "altitude");
@@ -328,12 +326,15 @@ std::optional<plot_figure> sweep_figure(const nlohmann::json& result, const std:
     plot_panel lift{"Cl", {{"Cl", a, cl, 0}}};
     plot_panel moment{"Cm,le", {{"Cm,le", a, cm, 1}}};
     f.panels = {std::move(lift), std::move(moment)};
-    f.legend = {{"Cl", 0, false}, {"Cm,le (nose-up positive)", 1, false}};
+    f.legend = {{"Cl", 0, false}, {"Cm,le", 1, false}};
   } else {
     return fail("the result is not a sweep (kind \"" + kind + "\")");
   }
-  if (!airfoil.empty() || !subtitle.empty()) f.subtitle = subtitle;
-  (void)em_dash;
+  if (result.value("status", std::string("ok")) == "canceled") add("canceled: partial table");
+  f.subtitle = subtitle;
+  // Dots mark the stations or angles while they can be told apart.
+  for (auto& p : f.panels)
+    for (auto& c : p.series) c.markers = c.x.size() <= 60;
   return f;
 }
 

@@ -16,6 +16,10 @@ shearfoil_add_test(service_api_test
   SOURCES api_test.cpp
   LIBS shearfoil_service)
 
+shearfoil_add_test(service_sweep_api_test
+  SOURCES sweep_api_test.cpp
+  LIBS shearfoil_service)
+
 shearfoil_add_test(service_fuzz_test
   SOURCES fuzz_test.cpp
   LIBS shearfoil_service)
@@ -28,7 +32,7 @@ shearfoil_add_test(service_workers_test
   SOURCES workers_test.cpp
   LIBS shearfoil_service)
 
-foreach(t service_job_store_test service_units_test service_api_test service_fuzz_test
+foreach(t service_job_store_test service_units_test service_api_test service_sweep_api_test service_fuzz_test
           service_process_test service_workers_test)
   target_compile_definitions(${t} PRIVATE ${_service_test_defs})
 endforeach()
