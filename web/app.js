@@ -586,11 +586,11 @@
     return result.station ? 'station' : 'single';
   }
 
-  function render_result(job_id, result) {
+  function render_result(job_id, result, links) {
     const kind = result_kind(result);
     show_views(kind);
     shown_result = { job_id, result };
-    if (kind === 'polar' || kind === 'flight') render_sweep(job_id, result, kind);
+    if (kind === 'polar' || kind === 'flight') render_sweep(job_id, result, kind, links);
     else render_single(result, kind);
     const onset = result.case && result.case.onset;
     if (onset && onset.type === 'wind_field') draw_wind_for_case(result.case, `Drawn for job ${job_id}.`);
@@ -705,7 +705,7 @@
     return item;
   }
 
-  function render_sweep(job_id, result, kind) {
+  function render_sweep(job_id, result, kind, links) {
     const table = result.table && Array.isArray(result.table.columns) && Array.isArray(result.table.rows)
       ? result.table : { columns: [], rows: [], units: {} };
     const units = table.units || {};
@@ -752,13 +752,15 @@
     $('#sweep-section').dataset.curves = String(curves);
     render_table(table);
     const base = `/v1/jobs/${encodeURIComponent(job_id)}`;
-    $('#table-csv').href = `${base}/table?format=csv`;
+    $('#table-csv').href = link_href(links, 'table_csv', `${base}/table?format=csv`);
     $('#table-csv').setAttribute('download', `job-${job_id}.csv`);
-    $('#plot-svg').href = `${base}/plot.svg`;
+    $('#plot-svg').href = link_href(links, 'plot_svg', `${base}/plot.svg`);
     const failed = Number.isFinite(result.failed_rows) ? result.failed_rows : 0;
-    $('#result-note').textContent = failed > 0
-      ? `${failed} of ${table.rows.length} solves failed; their rows are marked and their numbers left empty.`
-      : (result.status && result.status !== 'ok' ? `Status ${result.status}${result.message ? `: ${result.message}` : ''}.` : '');
+    const notes = [];
+    if (result.status === 'canceled') notes.push('The sweep was canceled: the rows solved before that are shown, the rest are marked canceled.');
+    else if (result.status && result.status !== 'ok') notes.push(`Status ${result.status}${result.message ? `: ${result.message}` : ''}.`);
+    if (failed > 0) notes.push(`${failed} of ${table.rows.length} solves failed; their rows are marked and their numbers left empty.`);
+    $('#result-note').textContent = notes.join(' ');
   }
 
   // The table as the API gives it: header "name (unit)", numbers to 5
@@ -1088,18 +1090,24 @@
       delay = Math.min(POLL_MAX_MS, delay * 1.5);
     }
     refresh_jobs();
-    if (job.status !== 'succeeded') {
-      clear_result(job.status === 'failed' ? 'The job failed: no result.' : 'The job was canceled: no result.');
+    $('#cancel').hidden = true;
+    if (job.status === 'failed') {
+      clear_result('The job failed: no result.');
       return;
     }
     result_path = link_href(job.links, 'result', result_path);
     const response = await api('GET', result_path);
     if (token !== follow_token) return;
+    if (job.status === 'canceled' && (response.status !== 200 || typeof response.body !== 'object')) {
+      // A canceled single case has no result; a canceled sweep keeps its rows.
+      clear_result('The job was canceled: no result.');
+      return;
+    }
     if (response.status !== 200 || typeof response.body !== 'object') {
       show_problem(response, `Reading the result of job ${job_id}`);
       return;
     }
-    render_result(job_id, response.body);
+    render_result(job_id, response.body, job.links);
     mark_selected_row(job_id);
   }
 

@@ -2,7 +2,12 @@
 // loopback port with a fresh database file, drives Debian's chromium headless
 // through playwright-core, and checks what a person would: the default case
 // solves, the Cl on the page is the API's, the plots are drawn, a bad value is
-// reported next to its field, and the recent-jobs table shows a job's result.
+// reported next to its field, and the recent-jobs table shows a job's result;
+// then the wind-field pages: a microburst flight sweep drawn as a wind map,
+// curves and a table (with the CSV and SVG links), progress and cancel of a
+// long sweep, an uploaded CSV wind field chosen for a station solve with its
+// flow map, an alpha polar drawn as Cl-alpha, and wind-field errors shown next
+// to their fields.
 // Run: SHEARFOIL_BIN=build/server/shearfoil node --test ui.test.mjs
 // A screenshot of each state and the server's log are kept in
 // tests/web/artifacts/ (not committed).
@@ -242,6 +247,289 @@ test('the onset and airfoil parameters shown follow the chosen type, and a Gauss
   assert.ok(result.iterations > 0, 'a Gaussian jet needs the rotational iteration');
   await page.waitForSelector('#history-plot polyline.residual');
   assert.equal((await page.textContent('#iterations')).trim(), String(result.iterations));
+
+  // The form asked for the grid field: the solved flow is drawn as a
+  // vorticity map (the jet's shear layers are not zero) with streamlines
+  // around the airfoil's outline.
+  assert.ok(result.field && result.field.n === 21, 'the result carries the 21 x 21 grid field');
+  await page.waitForSelector('#flow-plot image.colour-map');
+  assert.equal(await page.isVisible('#flow-figure'), true);
+  const streamlines = await page.locator('#flow-plot polyline.streamline').count();
+  assert.ok(streamlines >= 10, `${streamlines} streamlines drawn`);
+  assert.equal(await page.locator('#flow-plot polygon.airfoil').count(), 1);
+  const limit = Number(await page.getAttribute('#flow-plot', 'data-limit'));
+  const largest = Math.max(...result.field.vorticity.filter((v, k) => !result.field.inside[k]).map(Math.abs));
+  assert.ok(limit > 0.3 * largest && limit <= largest * (1 + 1e-9), `colour scale ±${limit}, field max |ω| ${largest}`);
+  // Streamlines stay out of the airfoil: no drawn point is inside its outline.
+  const inside_points = await page.evaluate(() => {
+    const svg = document.querySelector('#flow-plot');
+    const outline = svg.querySelector('polygon.airfoil').getAttribute('points').trim().split(/\s+/).map((p) => p.split(',').map(Number));
+    const inside = ([x, y]) => {
+      let hit = false;
+      for (let i = 0, j = outline.length - 1; i < outline.length; j = i, i += 1) {
+        const [xi, yi] = outline[i], [xj, yj] = outline[j];
+        if ((yi > y) !== (yj > y) && x < ((xj - xi) * (y - yi)) / (yj - yi) + xi) hit = !hit;
+      }
+      return hit;
+    };
+    let count = 0;
+    for (const line of svg.querySelectorAll('polyline.streamline')) {
+      for (const point of line.getAttribute('points').trim().split(/\s+/)) if (inside(point.split(',').map(Number))) count += 1;
+    }
+    return count;
+  });
+  assert.equal(inside_points, 0, 'streamline points inside the airfoil');
+  await page.selectOption('#flow-zoom', 'square');
+  await page.waitForSelector('#flow-plot polyline.streamline');
   await screenshot('gaussian');
+  assert.deepEqual(page_errors, [], 'no script errors on the page');
+});
+
+// ------------------------------------------------------------ wind fields and sweeps
+
+// A fresh form: the page reloaded and its defaults restored.
+async function fresh_form() {
+  await page.goto(`${base_url}/`);
+  await page.click('#reset-defaults');
+}
+
+// Submits the form; resolves to the JSON sent and the job's final state.
+async function submit_and_wait(timeout = 90000) {
+  const posted = page.waitForRequest((request) => request.method() === 'POST' && new URL(request.url()).pathname === '/v1/jobs');
+  await page.click('#submit');
+  const submitted = JSON.parse((await posted).postData());
+  await page.waitForSelector('#status[data-state="succeeded"], #status[data-state="failed"], #status[data-state="canceled"], #status[data-state="rejected"]', { timeout });
+  const state = await page.getAttribute('#status', 'data-state');
+  // The status turns "succeeded" before the result is read and drawn.
+  if (state === 'succeeded') await page.waitForSelector('.result-panel[data-job]');
+  return { submitted, state, status_text: await page.textContent('#status') };
+}
+
+// The points of every polyline matching selector, as [[x, y], ...] arrays.
+function polylines(selector) {
+  return page.$$eval(selector, (lines) => lines.map((line) =>
+    line.getAttribute('points').trim().split(/\s+/).map((p) => p.split(',').map(Number))));
+}
+
+test('a microburst flight sweep from the form draws the wind field, Cl\' and Cm\' curves and the table', { timeout: 120000 }, async () => {
+  await fresh_form();
+  await page.selectOption('#onset-type', 'wind_field');
+  assert.equal(await page.inputValue('#domain-size'), '50', 'the wind-field default square is 50 chords');
+  assert.equal(await page.isVisible('#onset-speed'), false);
+  assert.equal(await page.isVisible('#draft-on'), false);
+
+  // Before anything is solved the page draws the microburst it will send: a
+  // colour map of w with arrows and the station's computational square.
+  await page.waitForSelector('#wind-plot image.colour-map');
+  assert.ok(Number(await page.getAttribute('#wind-plot', 'data-arrows')) > 50);
+  assert.equal(await page.locator('#wind-plot rect.station-square').count(), 1);
+  assert.match(await page.textContent('#wind-figure'), /w \(m\/s\)/);
+  const downdraft = Number(await page.getAttribute('#wind-plot', 'data-limit'));
+  assert.ok(downdraft > 3 && downdraft < 10, `largest |w| drawn ${downdraft} m/s (the default burst reaches about 7 m/s)`);
+
+  await page.selectOption('#sweep-type', 'flight');
+  await page.fill('#flight-count', '5');
+  await page.fill('#flight-altitudes', '250, 1250');
+  await page.fill('#domain-grid', '21');
+  await page.waitForFunction(() => document.querySelectorAll('#wind-plot line.flight-path').length === 2);
+  assert.equal(await page.locator('#wind-plot circle.station-dot').count(), 10, 'five stations on each of two paths');
+
+  const { submitted, state, status_text } = await submit_and_wait();
+  assert.equal(state, 'succeeded', status_text);
+  assert.deepEqual(submitted.onset, {
+    type: 'wind_field', field: { type: 'microburst' }, units: { length: 'ft', speed: 'm/s' },
+    airspeed: 100, chord: 10, direction: '+x', interpolation: 'bilinear', model: 'rotational',
+  });
+  assert.deepEqual(submitted.sweep, { type: 'flight', x: { from: -6000, to: 6000, count: 5 }, altitudes: [250, 1250], compare_uniform: true });
+  assert.equal(submitted.alpha_deg, 4);
+  assert.deepEqual(submitted.domain, { size: 50, grid: 21 });
+  for (const key of ['draft', 'reference', 'output']) assert.equal(submitted[key], undefined, `${key} is not sent with a flight`);
+
+  const job_id = await page.getAttribute('.result-panel', 'data-job');
+  assert.equal(await page.getAttribute('.result-panel', 'data-kind'), 'flight');
+  const table = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/table`);
+  assert.equal(table.rows.length, 10);
+  await page.waitForSelector('#sweep-table tbody tr');
+  assert.equal(await page.locator('#sweep-table tbody tr').count(), table.rows.length);
+  assert.equal(await page.locator('#sweep-table thead th').count(), table.columns.length);
+
+  // One solid curve per altitude and one dashed (uniform centre wind) in
+  // each panel, five points each; the curves are the table's numbers.
+  for (const panel of ['#sweep-cl-plot', '#sweep-cm-plot']) {
+    const solid = await polylines(`${panel} polyline.series:not(.dashed)`);
+    const dashed = await polylines(`${panel} polyline.series.dashed`);
+    assert.equal(solid.length, 2, `${panel}: ${solid.length} solid curves`);
+    assert.equal(dashed.length, 2, `${panel}: ${dashed.length} dashed curves`);
+    for (const line of solid.concat(dashed)) assert.equal(line.length, 5);
+  }
+  const cl = table.columns.indexOf('cl_prime');
+  const low = table.rows.slice(0, 5).map((row) => row[cl]);
+  const [lift_curve] = await polylines('#sweep-cl-plot polyline.series:not(.dashed)');
+  // Screen y grows downward: the highest Cl' is the smallest y.
+  const order = (values) => values.map((v, i) => [v, i]).sort((a, b) => a[0] - b[0]).map(([, i]) => i);
+  assert.deepEqual(order(lift_curve.map(([, y]) => -y)), order(low), 'the 250 ft curve follows the table');
+  assert.ok(low[2] < low[0] && low[2] < low[4], `lift drops at the centre: ${low.join(', ')}`);
+  assert.match(await page.textContent('#sweep-legend'), /250 ft[\s\S]*1250 ft[\s\S]*uniform/);
+
+  // The wind map of the result shows both paths.
+  assert.equal(await page.locator('#wind-plot line.flight-path').count(), 2);
+
+  // The CSV and SVG links are the API's.
+  const csv_href = await page.getAttribute('#table-csv', 'href');
+  assert.match(csv_href, /\/table\?format=csv$/);
+  const csv = await fetch(new URL(csv_href, base_url));
+  assert.equal(csv.status, 200);
+  const lines = (await csv.text()).trim().split(/\r?\n/);
+  assert.equal(lines.length, table.rows.length + 1);
+  assert.match(lines[0], /cl_prime/);
+  const svg = await fetch(new URL(await page.getAttribute('#plot-svg', 'href'), base_url));
+  assert.equal(svg.status, 200);
+  assert.match(svg.headers.get('content-type'), /image\/svg\+xml/);
+  assert.equal(await page.isVisible('#cp-plot'), false, 'a sweep shows no Cp plot');
+  await screenshot('flight');
+});
+
+test('a long sweep shows its progress and can be canceled', { timeout: 120000 }, async () => {
+  await fresh_form();
+  await page.selectOption('#onset-type', 'wind_field');
+  await page.selectOption('#sweep-type', 'flight');
+  await page.fill('#flight-count', '500');
+  await page.fill('#flight-altitudes', '250, 750, 1250, 1750');
+  const posted = page.waitForResponse((response) => response.request().method() === 'POST' && new URL(response.url()).pathname === '/v1/jobs');
+  await page.click('#submit');
+  assert.equal((await posted).status(), 202);
+  await page.waitForSelector('#progress[data-total="2000"]', { timeout: 30000 });
+  assert.match(await page.textContent('#status'), /of 2000 stations done/);
+  await page.click('#cancel');
+  await page.waitForSelector('#status[data-state="canceled"]', { timeout: 60000 });
+  assert.equal(await page.isVisible('#cancel'), false);
+  // What was solved before the cancel is kept: the table has all rows, the
+  // unfinished ones marked canceled.
+  const job_id = (await page.textContent('#status')).match(/Job (\S+):/)[1];
+  const job = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}`);
+  assert.equal(job.status, 'canceled');
+  await page.waitForSelector('#sweep-table tbody tr.failed-row');
+  assert.match(await page.textContent('#result-note'), /canceled/);
+});
+
+// A gridded corridor in ft and kt: outflow growing with |x|, a downdraft
+// strongest on the axis, 7 x 5 nodes.
+function corridor_csv() {
+  const lines = ['# test corridor, ft and kt', 'x,z,u,w'];
+  for (let z = 0; z <= 1000; z += 250) {
+    for (let x = -3000; x <= 3000; x += 1000) {
+      lines.push(`${x},${z},${(10 * x) / 3000},${-5 * (1 - Math.abs(x) / 3000) * (z / 1000)}`);
+    }
+  }
+  return lines.join('\n') + '\n';
+}
+
+test('an uploaded CSV wind field is stored, selected, drawn and solved at a station with its flow map', { timeout: 120000 }, async () => {
+  await fresh_form();
+  await page.selectOption('#onset-type', 'wind_field');
+  await page.selectOption('#wind-source', 'stored');
+
+  // A file the server refuses: the reason shows beside the upload.
+  await page.setInputFiles('#windfield-file', { name: 'broken.csv', mimeType: 'text/csv', buffer: Buffer.from('x,z,u,w\n0,0,1,0\n100,0,abc,0\n') });
+  await page.click('#windfield-upload');
+  const upload_error = page.locator('#err-windfield-upload');
+  await upload_error.waitFor({ state: 'visible' });
+  assert.notEqual((await upload_error.textContent()).trim(), '');
+
+  await page.setInputFiles('#windfield-file', { name: 'corridor.csv', mimeType: 'text/csv', buffer: Buffer.from(corridor_csv()) });
+  await page.fill('#upload-name', 'test corridor');
+  const uploaded = page.waitForResponse((response) => response.request().method() === 'POST' && new URL(response.url()).pathname === '/v1/windfields');
+  await page.click('#windfield-upload');
+  const response = await uploaded;
+  assert.equal(response.status(), 201);
+  assert.match(response.request().url(), /length=ft&speed=kt/);
+  const stored = await response.json();
+  assert.equal(stored.nx, 7);
+  assert.equal(stored.nz, 5);
+  await page.waitForFunction((id) => document.querySelector('#windfield-id').value === id, String(stored.id));
+  assert.match(await page.textContent('#windfield-id option:checked'), /test corridor/);
+  assert.equal(await upload_error.isVisible(), false);
+  await page.waitForFunction(() => /test corridor/.test(document.querySelector('#wind-plot-source').textContent));
+  // The map's scale is the corridor's largest |w|: 5 kt = 2.572 m/s at the top of the axis.
+  const limit = Number(await page.getAttribute('#wind-plot', 'data-limit'));
+  assert.ok(Math.abs(limit - 5 * 1852 / 3600) < 0.15, `largest |w| drawn ${limit} m/s`);
+
+  await page.fill('#station-altitude', '500');
+  await page.fill('#domain-grid', '21');
+  const { submitted, state, status_text } = await submit_and_wait();
+  assert.equal(state, 'succeeded', status_text);
+  assert.deepEqual(submitted.onset.field, { type: 'stored', id: String(stored.id) });
+  assert.deepEqual(submitted.onset.station, { x: 0, altitude: 500 });
+  assert.deepEqual(submitted.output, { field: true });
+  const job_id = await page.getAttribute('.result-panel', 'data-job');
+  const result = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/result`);
+  assert.ok(result.station, 'a station solve reports its station');
+  assert.equal(await page.getAttribute('.result-panel', 'data-kind'), 'station');
+  const cl_prime = await shown_number('#cl-prime');
+  assert.ok(Math.abs(cl_prime.value - result.station.cl_prime) <= 0.5 * 10 ** -cl_prime.decimals + 1e-12);
+  await page.waitForSelector('#flow-plot polyline.streamline');
+  assert.ok(await page.locator('#flow-plot polyline.streamline').count() >= 10);
+  await page.waitForSelector('#cp-plot polyline.upper');
+  await screenshot('stored-station');
+});
+
+test('an alpha polar draws Cl-alpha and Cm-alpha and lists every angle', { timeout: 90000 }, async () => {
+  await fresh_form();
+  await page.selectOption('#sweep-type', 'polar');
+  assert.equal(await page.isVisible('#alpha'), false, 'a polar sets its own angles');
+  assert.equal(await page.isDisabled('#sweep-type option[value="flight"]'), true, 'a flight needs a wind field');
+  await page.fill('#polar-from', '-4');
+  await page.fill('#polar-to', '8');
+  await page.fill('#polar-step', '2');
+  const { submitted, state, status_text } = await submit_and_wait();
+  assert.equal(state, 'succeeded', status_text);
+  assert.deepEqual(submitted.sweep, { type: 'polar', alpha_deg: { from: -4, to: 8, step: 2 } });
+  assert.equal(submitted.alpha_deg, undefined);
+  assert.equal(await page.getAttribute('.result-panel', 'data-kind'), 'polar');
+  const job_id = await page.getAttribute('.result-panel', 'data-job');
+  const table = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/table`);
+  assert.equal(table.rows.length, 7);
+  assert.equal(await page.locator('#sweep-table tbody tr').count(), 7);
+  const [lift] = await polylines('#sweep-cl-plot polyline.series');
+  assert.equal(lift.length, 7);
+  // Cl rises with alpha: left to right the curve climbs (screen y falls).
+  for (let i = 1; i < lift.length; i += 1) {
+    assert.ok(lift[i][0] > lift[i - 1][0] && lift[i][1] < lift[i - 1][1], `Cl-alpha point ${i}: ${lift[i]} after ${lift[i - 1]}`);
+  }
+  assert.equal(await page.locator('#sweep-cm-plot polyline.series').count(), 2, 'Cm,le and Cm,c/4');
+  assert.match(await page.textContent('#sweep-cl-plot'), /α/);
+  await screenshot('polar');
+});
+
+test('wind-field values the form or the API refuse are shown next to their fields', { timeout: 60000 }, async () => {
+  await fresh_form();
+  await page.selectOption('#onset-type', 'wind_field');
+  await page.selectOption('#sweep-type', 'flight');
+
+  // Caught before sending: an altitude that is not a number.
+  await page.fill('#flight-altitudes', '250, abc');
+  await page.click('#submit');
+  const altitudes_error = page.locator('.field-error[data-pointer="/sweep/altitudes"]');
+  await altitudes_error.waitFor({ state: 'visible' });
+  assert.match(await altitudes_error.textContent(), /abc/);
+  assert.equal(await page.getAttribute('#flight-altitudes', 'aria-invalid'), 'true');
+  await page.fill('#flight-altitudes', '250');
+  assert.equal(await altitudes_error.isVisible(), false);
+
+  // Refused by the API (422): a negative downdraft radius.
+  await page.fill('#mb-radius', '-5');
+  const answered = page.waitForResponse((response) => response.request().method() === 'POST' && new URL(response.url()).pathname === '/v1/jobs');
+  await page.click('#submit');
+  const response = await answered;
+  assert.equal(response.status(), 422);
+  const problem = await response.json();
+  assert.ok(problem.errors.some((e) => e.pointer === '/onset/field/radius'), JSON.stringify(problem));
+  const radius_error = page.locator('.field-error[data-pointer="/onset/field/radius"]');
+  await radius_error.waitFor({ state: 'visible' });
+  assert.notEqual((await radius_error.textContent()).trim(), '');
+  assert.equal(await page.getAttribute('#mb-radius', 'aria-invalid'), 'true');
+  // The page's own drawing says why it cannot draw that burst.
+  await page.waitForFunction(() => /radius/.test(document.querySelector('#wind-plot').textContent));
+  await screenshot('wind-errors');
   assert.deepEqual(page_errors, [], 'no script errors on the page');
 });
