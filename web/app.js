@@ -771,7 +771,8 @@
     for (const name of table.columns) {
       const cell = document.createElement('th');
       cell.scope = 'col';
-      cell.textContent = units[name] ? `${name} (${units[name]})` : name;
+      const unit = units[name];
+      cell.textContent = unit && unit !== '1' && unit !== 'count' ? `${name} (${unit})` : name;
       head.append(cell);
     }
     const status_index = table.columns.indexOf('status');
@@ -1193,6 +1194,12 @@
       id_cell.textContent = id_text.length > 12 ? `${id_text.slice(0, 8)}…` : id_text;
       id_cell.title = id_text;
       const name = job.name ?? (job.case && job.case.name);
+      if (job.kind === 'polar' || job.kind === 'flight') {
+        const kind = document.createElement('span');
+        kind.className = 'job-kind';
+        kind.textContent = job.kind;
+        id_cell.append(' ', kind);
+      }
       if (name) {
         const label = document.createElement('span');
         label.className = 'job-name';

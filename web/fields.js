@@ -195,7 +195,12 @@ window.shearfoil_fields = (() => {
     }
     const cell = Math.min(frame.width / ax, frame.height / az);
     const px_per_speed = v_max > 0 ? (0.9 * cell) / v_max : 0;
-    const arrows = svg_element('g', { class: 'arrows' });
+    // Arrows near the frame's edge would poke out of it: clip them to it.
+    const clip_id = `${svg.id || 'wind'}-clip`;
+    const clip = svg_element('clipPath', { id: clip_id });
+    clip.append(svg_element('rect', { x: frame.left, y: frame.top, width: frame.width, height: frame.height }));
+    svg.append(clip);
+    const arrows = svg_element('g', { class: 'arrows', 'clip-path': `url(#${clip_id})` });
     for (const [x, y, u, wz] of samples) {
       const d = arrow_path(x, y, u * px_per_speed, -wz * px_per_speed);
       if (d) arrows.append(svg_element('path', { d }));
