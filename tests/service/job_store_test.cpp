@@ -132,6 +132,133 @@ TEST(JobStoreMigration, AFileWithoutTheNameColumnIsUpgraded) {
   EXPECT_EQ(store.get(1)->name, "");
 }
 
+TEST_F(JobStore, WindFieldsAreStoredListedNewestFirstAndReadBack) {
+  windfield_meta m;
+  m.name = "corridor";
+  m.length_unit = "ft";
+  m.speed_unit = "kt";
+  m.nx = 3;
+  m.nz = 2;
+  m.x0 = -100;
+  m.dx = 100;
+  m.dz = 50;
+  std::vector<std::int64_t> ids;
+  for (int i = 0; i < 5; ++i) {
+    m.name = "field " + std::to_string(i);
+    auto stored = store->insert_windfield(m, "{\"n\":" + std::to_string(i) + "}");
+    EXPECT_GT(stored.id, 0);
+    EXPECT_GT(stored.created_ms, 0);
+    EXPECT_EQ(stored.name, m.name);
+    ids.push_back(stored.id);
+  }
+  auto r = store->get_windfield(ids[2], true);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->meta.name, "field 2");
+  EXPECT_EQ(r->meta.length_unit, "ft");
+  EXPECT_EQ(r->meta.nx, 3);
+  EXPECT_DOUBLE_EQ(r->meta.x0, -100);
+  EXPECT_EQ(r->document_json, "{\"n\":2}");
+  EXPECT_TRUE(store->get_windfield(ids[2], false)->document_json.empty());
+  EXPECT_FALSE(store->get_windfield(999, true));
+  auto page = store->list_windfields(2, 0);
+  EXPECT_EQ(page.total, 5);
+  ASSERT_EQ(page.items.size(), 2u);
+  EXPECT_EQ(page.items[0].id, ids[4]);
+  EXPECT_EQ(page.items[1].id, ids[3]);
+  page = store->list_windfields(10, 4);
+  ASSERT_EQ(page.items.size(), 1u);
+  EXPECT_EQ(page.items[0].id, ids[0]);
+  // A listing never reads the documents.
+  const auto p = plan(options.path, "SELECT id, name FROM windfields ORDER BY id DESC LIMIT 2 OFFSET 0");
+  EXPECT_EQ(p.find("TEMP B-TREE"), std::string::npos) << p;
+  store.reset();
+  store = std::make_unique<job_store>(options);
+  EXPECT_EQ(store->list_windfields(10, 0).total, 5);
+}
+
+TEST_F(JobStore, SweepProgressSummariesAndCanceledSweepsKeepTheirRows) {
+  new_job j{"{}", 0, "", "flight"};
+  auto id = store->submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
+  EXPECT_EQ(store->get(id)->kind, "flight");
+  ASSERT_TRUE(store->claim("w", 60000));
+  EXPECT_TRUE(store->record_sweep_progress(id, "w", {3, 40, "stations"}));
+  EXPECT_FALSE(store->record_sweep_progress(id, "other", {4, 40, "stations"}));
+  auto r = store->get(id);
+  ASSERT_TRUE(r->sweep);
+  EXPECT_EQ(r->sweep->done, 3);
+  EXPECT_EQ(r->sweep->total, 40);
+  EXPECT_EQ(r->sweep->unit, "stations");
+  result_summary m;
+  m.sweep = true;
+  m.rows = 40;
+  m.failed_rows = 37;
+  m.converged = false;
+  EXPECT_TRUE(store->finish_canceled(id, "w", std::string("{\"status\":\"canceled\"}"), m));
+  r = store->get(id);
+  EXPECT_EQ(r->status, job_status::canceled);
+  ASSERT_TRUE(r->summary);
+  EXPECT_TRUE(r->summary->sweep);
+  EXPECT_EQ(r->summary->rows, 40);
+  EXPECT_EQ(r->summary->failed_rows, 37);
+  EXPECT_EQ(store->result(id), "{\"status\":\"canceled\"}");
+  EXPECT_EQ(query(options.path, "SELECT cl IS NULL FROM jobs WHERE id = " + std::to_string(id)),
+            std::vector<std::string>{"1"});
+
+  // A succeeded sweep; a requeue clears the progress.
+  auto polar = store->submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
+  ASSERT_TRUE(store->claim("w", 60000));
+  EXPECT_TRUE(store->record_sweep_progress(polar, "w", {1, 2, "angles"}));
+  EXPECT_TRUE(store->release(polar, "w"));
+  EXPECT_FALSE(store->get(polar)->sweep);
+  ASSERT_TRUE(store->claim("w", 60000));
+  m.failed_rows = 1;
+  EXPECT_TRUE(store->complete(polar, "w", "{}", m, 2.0));
+  r = store->get(polar);
+  EXPECT_EQ(r->status, job_status::succeeded);
+  EXPECT_EQ(r->summary->failed_rows, 1);
+  EXPECT_FALSE(r->sweep);
+}
+
+TEST(JobStoreMigration, AVersionOneFileGainsTheWindfieldsTableAndSweepColumns) {
+  temp_dir dir;
+  const std::string path = dir.file("v1.db");
+  {
+    store_options o;
+    o.path = path;
+    job_store fresh(o);  // today's schema ...
+  }
+  // ... taken back to version 1: no windfields table, no sweep columns.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "DROP TABLE windfields; ALTER TABLE jobs DROP COLUMN kind; ALTER TABLE jobs DROP COLUMN rows;"
+                         "ALTER TABLE jobs DROP COLUMN failed_rows; ALTER TABLE jobs DROP COLUMN progress_done;"
+                         "ALTER TABLE jobs DROP COLUMN progress_total; ALTER TABLE jobs DROP COLUMN progress_unit;"
+                         "INSERT INTO jobs (status, created_ms, updated_ms, case_json) VALUES ('queued', 1, 1, '{}');"
+                         "PRAGMA user_version=1;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+  ASSERT_TRUE(query(path, "SELECT name FROM sqlite_master WHERE name = 'windfields'").empty());
+  store_options o;
+  o.path = path;
+  job_store store(o);
+  EXPECT_EQ(query(path, "PRAGMA user_version"), std::vector<std::string>{"2"});
+  EXPECT_EQ(store.get(1)->kind, "");
+  EXPECT_EQ(store.counts()[job_status::queued], 1);
+  windfield_meta m;
+  m.nx = m.nz = 2;
+  EXPECT_EQ(store.insert_windfield(m, "{}").id, 1);
+  new_job j{"{}", 0, "", "polar"};
+  auto id = store.submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
+  EXPECT_EQ(store.get(id)->kind, "polar");
+  // Opening it again changes nothing.
+  job_store again(o);
+  EXPECT_EQ(again.list_windfields(10, 0).total, 1);
+  EXPECT_EQ(query(path, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
+}
+
 TEST_F(JobStore, ClaimsHighestPriorityThenOldest) {
   auto low = submit_one(*store, "{}", 0);
   auto high1 = submit_one(*store, "{}", 5);

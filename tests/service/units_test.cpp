@@ -1,5 +1,6 @@
 // Units of the service that need no server: configuration, Cp CSV and SVG,
-// JSON log lines, Prometheus text, pagination cursors.
+// sweep plots, wind-field ids and documents, JSON log lines, Prometheus text,
+// pagination cursors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,8 @@
 #include "service/http_api.hpp"
 #include "service/logging.hpp"
 #include "service/metrics.hpp"
+#include "service/svg_plot.hpp"
+#include "service/windfields.hpp"
 #include "xml_check.hpp"
 
 namespace shearfoil::server {
@@ -175,6 +178,147 @@ TEST(CpOutput, SvgSurvivesEmptyAndNonFiniteInput) {
   EXPECT_TRUE(doc.error.empty()) << doc.error;
 }
 
+// A flight result as run_case writes it: two altitudes x 5 stations, the
+// uniform comparison, one failed row (nulls) in the middle of the first.
+json flight_result() {
+  json rows = json::array();
+  for (double alt : {250.0, 750.0})
+    for (int i = 0; i < 5; ++i) {
+      const double x = -2000.0 + 1000.0 * i;
+      const bool failed = alt == 250.0 && i == 2;
+      json cl = failed ? json(nullptr) : json(0.5 - 0.1 * std::cos(x / 2000.0) + alt * 1e-4);
+      json cm = failed ? json(nullptr) : json(-0.12 + 0.01 * i);
+      rows.push_back({alt, i, x, cl, cm, failed ? json(nullptr) : json(cl.get<double>() + 0.01),
+                      failed ? json(nullptr) : json(cm.get<double>() - 0.002), failed ? "bad_geometry" : "ok"});
+    }
+  return {{"status", "ok"},
+          {"kind", "flight"},
+          {"case", {{"airfoil", {{"type", "naca4"}, {"code", "0012"}}}, {"alpha_deg", 5},
+                    {"onset", {{"airspeed", 100}, {"units", {{"length", "ft"}, {"speed", "m/s"}}}}}}},
+          {"table", {{"columns", {"altitude", "station", "x", "cl_prime", "cm_le_prime", "cl_prime_uniform",
+                                  "cm_le_prime_uniform", "status"}},
+                     {"units", {{"altitude", "ft"}, {"x", "ft"}}},
+                     {"rows", rows}}}};
+}
+
+// The <g class="series..."> groups of each panel: (class, data-label, polylines).
+struct series_info {
+  std::string cls, label;
+  int polylines = 0;
+};
+std::vector<std::vector<series_info>> panels_of(const testing::xml_document& doc) {
+  std::vector<std::vector<series_info>> out;
+  std::map<int, std::size_t> panel_index;
+  std::map<int, std::pair<std::size_t, std::size_t>> series_index;
+  for (int k = 0; k < static_cast<int>(doc.elements.size()); ++k) {
+    const auto& e = doc.elements[k];
+    auto cls = e.attributes.count("class") ? e.attributes.at("class") : std::string();
+    if (cls == "panel") {
+      panel_index[k] = out.size();
+      out.emplace_back();
+    } else if (cls.starts_with("series") && panel_index.count(e.parent)) {
+      auto& list = out[panel_index[e.parent]];
+      series_index[k] = {panel_index[e.parent], list.size()};
+      list.push_back({cls, e.attributes.count("data-label") ? e.attributes.at("data-label") : ""});
+    } else if (e.name == "polyline" && series_index.count(e.parent)) {
+      auto [p, i] = series_index[e.parent];
+      ++out[p][i].polylines;
+    }
+  }
+  return out;
+}
+
+TEST(SweepPlot, AFlightHasTwoPanelsOneCurvePerAltitudeAndNullsBreakTheLine) {
+  auto figure = sweep_figure(flight_result(), "job 7");
+  ASSERT_TRUE(figure);
+  const std::string svg = render_plot_svg(*figure);
+  auto doc = testing::parse_xml(svg);
+  ASSERT_TRUE(doc.error.empty()) << doc.error;
+  auto panels = panels_of(doc);
+  ASSERT_EQ(panels.size(), 2u);
+  for (auto& p : panels) {
+    ASSERT_EQ(p.size(), 4u);  // 2 altitudes x (solid, dashed)
+    EXPECT_EQ(p[0].cls, "series");
+    EXPECT_EQ(p[0].label, "250 ft");
+    EXPECT_EQ(p[0].polylines, 2);  // the failed station splits it
+    EXPECT_EQ(p[1].cls, "series dashed");
+    EXPECT_EQ(p[1].polylines, 2);
+    EXPECT_EQ(p[2].label, "750 ft");
+    EXPECT_EQ(p[2].polylines, 1);
+    EXPECT_EQ(p[3].polylines, 1);
+  }
+  for (const char* text : {"Cl\xE2\x80\xB2", "Cm,le\xE2\x80\xB2", "x (ft)", "altitude 250 ft", "altitude 750 ft",
+                           "uniform centre wind", "job 7", "-2000", "2000"})
+    EXPECT_NE(svg.find(text), std::string::npos) << text;
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+  EXPECT_EQ(svg.find("inf"), std::string::npos);
+}
+
+TEST(SweepPlot, APolarAndOddInputStayValidXml) {
+  json polar = {{"kind", "polar"},
+                {"status", "ok"},
+                {"case", {{"airfoil", {{"type", "coordinates"}, {"name", "<my> & \"foil\""}}}}},
+                {"table", {{"columns", {"alpha_deg", "cl", "cd", "cm_le"}},
+                           {"rows", {{-2, -0.1, 0, 0.01}, {0, 0.1, 0, -0.05}, {2, 0.3, 0, -0.1}}}}}};
+  auto figure = sweep_figure(polar, "job <1>");
+  ASSERT_TRUE(figure);
+  const std::string svg = render_plot_svg(*figure);
+  auto doc = testing::parse_xml(svg);
+  ASSERT_TRUE(doc.error.empty()) << doc.error;
+  EXPECT_NE(svg.find("&lt;my&gt; &amp; &quot;foil&quot;"), std::string::npos);
+  EXPECT_NE(svg.find("job &lt;1&gt;"), std::string::npos);
+  auto panels = panels_of(doc);
+  ASSERT_EQ(panels.size(), 2u);
+  EXPECT_EQ(panels[0].size(), 1u);
+  EXPECT_EQ(panels[0][0].polylines, 1);
+
+  // One point, all nulls, a constant curve: still a document.
+  polar["table"]["rows"] = {{0, 0.2, 0, -0.05}};
+  EXPECT_TRUE(testing::parse_xml(render_plot_svg(*sweep_figure(polar, "one"))).error.empty());
+  polar["table"]["rows"] = {{0, nullptr, nullptr, nullptr}, {1, nullptr, nullptr, nullptr}};
+  EXPECT_TRUE(testing::parse_xml(render_plot_svg(*sweep_figure(polar, "nulls"))).error.empty());
+  polar["table"]["rows"] = {{0, 1, 0, 1}, {1, 1, 0, 1}};
+  EXPECT_TRUE(testing::parse_xml(render_plot_svg(*sweep_figure(polar, "flat"))).error.empty());
+  EXPECT_TRUE(testing::parse_xml(render_plot_svg(plot_figure{})).error.empty());
+
+  std::string why;
+  EXPECT_FALSE(sweep_figure(json{{"kind", "single"}, {"cl", 1}}, "x", &why));
+  EXPECT_FALSE(why.empty());
+  EXPECT_FALSE(sweep_figure(json{{"kind", "flight"}, {"table", {{"columns", {"x"}}, {"rows", json::array()}}}}, "x"));
+}
+
+TEST(WindFieldIds, RoundTripAndRejectEverythingElse) {
+  EXPECT_EQ(windfield_id_text(7), "wf_7");
+  EXPECT_EQ(parse_windfield_id("wf_7"), 7);
+  EXPECT_EQ(parse_windfield_id("wf_123456789"), 123456789);
+  for (const char* bad : {"", "7", "wf_", "wf_0", "wf_07", "wf_-1", "wf_1x", "WF_1", "wf_99999999999999999999"})
+    EXPECT_FALSE(parse_windfield_id(bad)) << bad;
+}
+
+TEST(WindFieldDocuments, GetAddsIdCreatedAtAndLinksToTheStoredText) {
+  windfield_record r;
+  r.meta.id = 3;
+  r.meta.created_ms = 1700000000000;
+  r.document_json = R"({"dx":1.0,"u":[1,2]})";
+  auto doc = json::parse(windfield_document_text(r));
+  EXPECT_EQ(doc["id"], "wf_3");
+  EXPECT_EQ(doc["links"]["self"], "/v1/windfields/wf_3");
+  EXPECT_TRUE(doc["created_at"].is_string());
+  EXPECT_EQ(doc["u"], json({1, 2}));
+  r.document_json = "{}";
+  EXPECT_EQ(json::parse(windfield_document_text(r))["id"], "wf_3");
+  auto meta = windfield_meta_of(json{{"name", "n"}, {"units", {{"length", "ft"}, {"speed", "kt"}}}, {"x0", -1},
+                                     {"z0", 0}, {"dx", 0.5}, {"dz", 2}, {"nx", 5}, {"nz", 3}});
+  ASSERT_TRUE(meta);
+  meta->id = 1;
+  auto j = windfield_meta_json(*meta);
+  EXPECT_DOUBLE_EQ(j["x_max"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["z_max"].get<double>(), 4.0);
+  EXPECT_EQ(j["nodes"], 15);
+  EXPECT_EQ(j["units"]["speed"], "kt");
+  EXPECT_FALSE(windfield_meta_of(json{{"nx", 2}}));
+}
+
 TEST(Logging, EveryLineIsOneJsonObjectWithTheMessageEscaped) {
   const std::string nasty = "quote \" backslash \\ newline \n tab \t bell \x07 end";
   auto line = format_log_line("2026-01-01T00:00:00.000Z", "warning", nasty);
@@ -235,6 +379,11 @@ TEST(RouteLabel, UsesTemplatesNotRawPaths) {
   EXPECT_EQ(route_label("/v1/jobs/123"), "/v1/jobs/{id}");
   EXPECT_EQ(route_label("/v1/jobs/123/cp.svg"), "/v1/jobs/{id}/cp.svg");
   EXPECT_EQ(route_label("/v1/jobs:batch"), "/v1/jobs:batch");
+  EXPECT_EQ(route_label("/v1/jobs/9/table"), "/v1/jobs/{id}/table");
+  EXPECT_EQ(route_label("/v1/jobs/9/plot.svg"), "/v1/jobs/{id}/plot.svg");
+  EXPECT_EQ(route_label("/v1/windfields"), "/v1/windfields");
+  EXPECT_EQ(route_label("/v1/windfields/wf_3"), "/v1/windfields/{id}");
+  EXPECT_EQ(route_label("/v1/windfields/wf_3/u"), "unmatched");
   EXPECT_EQ(route_label("/no/such/thing"), "unmatched");
 }
 
