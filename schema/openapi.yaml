@@ -9,6 +9,13 @@ info:
     two worker threads, and its result (the same JSON that `shearfoil solve` prints) is
     kept in the database.
 
+    A case may be a single solve, a station in a wind field, or a sweep (an alpha polar,
+    or a flight through a wind field at several altitudes); a sweep's result is a table,
+    served as JSON or CSV at /v1/jobs/{id}/table and drawn at /v1/jobs/{id}/plot.svg.
+    Wind fields (a regular x-z grid of horizontal and vertical wind) can be uploaded once
+    (POST /v1/windfields, JSON or CSV) and referenced from cases by id
+    (`"field": {"type": "stored", "id": "wf_3"}`).
+
     The case and result documents are JSON Schema draft-07 documents served by this
     API at /v1/schema/case and /v1/schema/result (repository files
     schema/case.schema.json and schema/result.schema.json); they are referenced below
@@ -24,6 +31,7 @@ servers:
 security: []
 tags:
   - name: jobs
+  - name: windfields
   - name: contract
   - name: operations
 paths:
@@ -37,6 +45,8 @@ paths:
         `priority` query parameter, which overrides it. With an `Idempotency-Key`, the
         same key with the same body (compared as JSON, not as bytes) answers 200 with the
         job created the first time; the same key with a different body answers 409.
+        A stored wind field (`onset.field.type = "stored"`) is looked up now: an unknown id
+        is a 422 naming `/onset/field/id`.
       operationId: submitJob
       security: [{}, {bearer: []}]
       parameters:
@@ -115,7 +125,8 @@ paths:
       summary: Submit several cases, all or nothing
       description: |
         An array of 1..1000 cases. If any case is invalid, nothing is queued and the 422
-        lists every failing field with pointers into the array ("/3/panels"). Honours
+        lists every failing field with pointers into the array ("/3/panels",
+        "/1/onset/field/id" for an unknown stored wind field). Honours
         `Idempotency-Key` and `priority` like POST /v1/jobs.
       operationId: submitBatch
       security: [{}, {bearer: []}]
@@ -199,7 +210,10 @@ paths:
     get:
       tags: [jobs]
       summary: The result document of a succeeded job
-      description: Exactly what `shearfoil solve` prints for the same case.
+      description: |
+        Exactly what `shearfoil solve` prints for the same case. A sweep canceled while
+        running keeps the rows it finished: its result is served too (`status: canceled`,
+        the unfinished rows with status "canceled"); any other canceled job answers 409.
       operationId: getResult
       responses:
         '200':
@@ -215,7 +229,10 @@ paths:
     get:
       tags: [jobs]
       summary: Surface pressure coefficients, upper and lower, leading edge to trailing edge
-      description: "JSON by default; CSV with `Accept: text/csv` or `?format=csv`."
+      description: |
+        JSON by default; CSV with `Accept: text/csv` or `?format=csv`. Single and station
+        cases only: for a sweep (polar, flight) the answer is 404 `not-a-single-case`
+        pointing at /table.
       operationId: getCp
       parameters:
         - name: format
@@ -246,6 +263,7 @@ paths:
     get:
       tags: [jobs]
       summary: Cp plot (-Cp up, x/c to the right), a standalone SVG document
+      description: Single and station cases only (404 `not-a-single-case` for a sweep).
       operationId: getCpPlot
       responses:
         '200':
@@ -286,6 +304,201 @@ paths:
             application/problem+json:
               schema: {$ref: '#/components/schemas/Problem'}
         '503': {$ref: '#/components/responses/Unavailable'}
+  /v1/jobs/{id}/table:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      summary: The table of a sweep (polar or flight)
+      description: |
+        The result's `table`: JSON by default, CSV with `?format=csv` or `Accept: text/csv`
+        (a header line of the column names, then one line per row; RFC 4180 quoting, CRLF
+        line ends, null as an empty field, numbers in shortest round-trip form) served as an
+        attachment `job-{id}.csv`. Polar columns: alpha_deg, cl, cd, cm_le, cm_c4,
+        converged, iterations, status, message. Flight columns: altitude, station, x,
+        wind_u, wind_w, local_speed, flow_angle_deg, cl_prime, cm_le_prime, cm_c4_prime
+        (referenced to V_air), cl, cd, cm_le, cm_c4 (to the local speed), converged, status,
+        message and, with compare_uniform, cl_prime_uniform, cm_le_prime_uniform,
+        cm_c4_prime_uniform; rows altitude-major; `units` names the unit of each
+        dimensional column. A failed row has its status and message and null numbers.
+        404 for an unknown job and for a single or station case (`not-a-sweep`: its
+        coefficients are in /result); 409 while queued or running (with Retry-After), when
+        failed, or when canceled before any row was kept.
+      operationId: getTable
+      parameters:
+        - name: format
+          in: query
+          schema: {type: string, enum: [json, csv]}
+      responses:
+        '200':
+          description: The table (of a succeeded sweep, or the kept rows of a canceled one).
+          headers:
+            Content-Disposition:
+              description: 'CSV only: attachment; filename="job-{id}.csv"'
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Table'}
+            text/csv:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadParameter'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
+  /v1/jobs/{id}/plot.svg:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      summary: The plot of a sweep, a standalone SVG document
+      description: |
+        Two stacked panels with axes, ticks, labels and a legend. Flight: Cl' and Cm_le'
+        (referenced to V_air) against x, one solid curve per altitude, dashed curves for the
+        uniform-centre-wind comparison when the sweep has it (`<g class="series">` /
+        `<g class="series dashed">` groups, one polyline per unbroken run; a failed
+        station breaks its curve). Polar: Cl and Cm_le against alpha. Same 404/409 rules
+        as /table.
+      operationId: getSweepPlot
+      responses:
+        '200':
+          description: The plot.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
+  /v1/windfields:
+    post:
+      tags: [windfields]
+      summary: Store a wind field (JSON or CSV)
+      description: |
+        A regular grid of wind on a vertical x-z corridor, stored in the database and
+        referenced from cases by the returned id. Stored fields never change.
+
+        `application/json` (or any `+json` type, or no Content-Type): the document
+        `{name?, units?: {length: m|ft, speed: m/s|ft/s|kt}, x0, z0, dx, dz, nx, nz, u, w}`
+        with `u` and `w` of nx*nz values each, x fastest (node (i, j) at
+        (x0 + i dx, z0 + j dz) is value j*nx + i). Units default to m and m/s.
+
+        `text/csv` (or `application/csv`): a header naming the columns x, z, u, w (any
+        order, any case), then one line per node in any order; lines starting with `#`
+        are comments. The grid is inferred from the distinct x and z values, which must be
+        equally spaced, with every node exactly once. Units and name come from the query
+        (`?length=ft&speed=kt&name=...`).
+
+        Limits: 2 <= nx, nz; nx*nz <= 250000; dx, dz > 0; every value finite; the body at
+        most 16 MiB (16777216 bytes; this limit is separate from --max-body, which applies
+        to jobs).
+      operationId: postWindField
+      security: [{}, {bearer: []}]
+      parameters:
+        - {name: length, in: query, description: 'CSV only: the unit of x and z.', schema: {type: string, enum: [m, ft], default: m}}
+        - {name: speed, in: query, description: 'CSV only: the unit of u and w.', schema: {type: string, enum: [m/s, ft/s, kt], default: m/s}}
+        - {name: name, in: query, description: 'CSV only: a name for the field.', schema: {type: string}}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/WindFieldDocument'}
+          text/csv:
+            schema: {type: string}
+      responses:
+        '201':
+          description: Stored.
+          headers:
+            Location:
+              description: /v1/windfields/{id}
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/WindFieldMeta'}
+        '400':
+          description: |
+            The body is not JSON (`malformed-json`), or not CSV text at all (`malformed-csv`:
+            empty, NUL bytes, not UTF-8, an unclosed quoted field).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '413':
+          description: The body is larger than 16 MiB.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '415':
+          description: Any Content-Type but JSON or CSV (multipart/form-data included).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '422':
+          description: |
+            The field is invalid; `errors` lists each failure with a JSON pointer into the
+            body ("/u", "/w/17", "/nx"), or for CSV "/csv/line/N" (the line) or "/csv" (the
+            whole grid), and "/units/length", "/units/speed", "/name" for the query values.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+        '507': {$ref: '#/components/responses/StorageFull'}
+    get:
+      tags: [windfields]
+      summary: List stored wind fields, newest first (metadata only)
+      operationId: listWindFields
+      parameters:
+        - name: limit
+          in: query
+          schema: {type: integer, minimum: 1, maximum: 200, default: 50}
+        - name: offset
+          in: query
+          schema: {type: integer, minimum: 0, default: 0}
+      responses:
+        '200':
+          description: One page; `next_offset` is present when more fields follow.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [items, total, limit, offset]
+                properties:
+                  items:
+                    type: array
+                    items: {$ref: '#/components/schemas/WindFieldMeta'}
+                  total: {type: integer, description: Fields stored in all.}
+                  limit: {type: integer}
+                  offset: {type: integer}
+                  next_offset: {type: integer}
+        '400': {$ref: '#/components/responses/BadParameter'}
+  /v1/windfields/{id}:
+    parameters:
+      - name: id
+        in: path
+        required: true
+        schema: {type: string, pattern: '^wf_[1-9][0-9]*$'}
+    get:
+      tags: [windfields]
+      summary: A stored wind field, in full
+      description: |
+        The normalized document as stored (units filled in) with `id`, `created_at` and
+        `links` added; it can be POSTed back as it is.
+      operationId: getWindField
+      responses:
+        '200':
+          description: The field.
+          content:
+            application/json:
+              schema:
+                allOf:
+                  - $ref: '#/components/schemas/WindFieldDocument'
+                  - type: object
+                    required: [id, created_at, links]
+                    properties:
+                      id: {type: string}
+                      created_at: {type: string, format: date-time}
+                      links: {type: object, properties: {self: {type: string}}}
+        '404':
+          description: No wind field with this id (`windfield-not-found`).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
   /v1/schema/case:
     get:
       tags: [contract]
@@ -408,7 +621,10 @@ components:
         result: {type: string}
         cp: {type: string}
         cp_csv: {type: string}
-        cp_svg: {type: string}
+        cp_svg: {type: string, description: Single and station cases.}
+        table: {type: string, description: Sweeps (polar, flight).}
+        table_csv: {type: string, description: Sweeps.}
+        plot_svg: {type: string, description: Sweeps.}
         cancel: {type: string}
     Created:
       type: object
@@ -424,11 +640,18 @@ components:
         jobs:
           type: array
           items: {$ref: '#/components/schemas/Created'}
+    Kind:
+      type: string
+      enum: [single, station, polar, flight]
+      description: |
+        single: one solve; station: one solve at a station of a wind field; polar: a list of
+        angles; flight: stations along a path at one or more altitudes.
     Job:
       type: object
-      required: [id, status, priority, attempts, created_at, updated_at, cancel_requested, links]
+      required: [id, kind, status, priority, attempts, created_at, updated_at, cancel_requested, links]
       properties:
         id: {type: string}
+        kind: {$ref: '#/components/schemas/Kind'}
         status: {$ref: '#/components/schemas/Status'}
         name: {type: string, description: "The case's name, when it has one."}
         priority: {type: integer}
@@ -445,16 +668,28 @@ components:
         cancel_requested: {type: boolean}
         progress:
           type: object
-          description: While running (rotational iteration), updated at most every 0.2 s.
+          description: |
+            While running, updated at most every 0.2 s. Single and station cases: the
+            rotational iteration (`iteration`, `residual`, `max_iterations`). Sweeps: `done`
+            of `total` stations (flight) or angles (polar).
           properties:
             iteration: {type: integer}
             residual: {type: number, description: 'max |delta gamma| of the last iteration'}
             max_iterations: {type: integer}
+            done: {type: integer}
+            total: {type: integer}
+            unit: {type: string, enum: [stations, angles]}
         error: {type: string, description: Why the job failed (failed jobs only).}
         summary:
           type: object
-          description: Coefficients of a succeeded job.
+          description: |
+            Coefficients of a succeeded single or station job; for a sweep (also a canceled
+            one that kept rows) `kind`, `rows` and `failed_rows` (rows without numbers)
+            instead of the coefficients.
           properties:
+            kind: {$ref: '#/components/schemas/Kind'}
+            rows: {type: integer}
+            failed_rows: {type: integer}
             cl: {type: number}
             cd: {type: number}
             cm_le: {type: number}
@@ -463,6 +698,60 @@ components:
             iterations: {type: integer}
         solve_ms: {type: number, description: Wall time of the solve, milliseconds.}
         links: {$ref: '#/components/schemas/Links'}
+    Table:
+      type: object
+      required: [id, kind, status, columns, units, rows]
+      properties:
+        id: {type: string, description: The job's id.}
+        kind: {type: string, enum: [polar, flight]}
+        status: {type: string, description: The result's status (ok, or canceled for kept rows).}
+        columns: {type: array, items: {type: string}}
+        units: {type: object, additionalProperties: {type: string}}
+        rows:
+          type: array
+          items:
+            type: array
+            items: {nullable: true, oneOf: [{type: number}, {type: string}, {type: boolean}]}
+    WindFieldDocument:
+      type: object
+      required: [x0, z0, dx, dz, nx, nz, u, w]
+      properties:
+        name: {type: string}
+        units:
+          type: object
+          properties:
+            length: {type: string, enum: [m, ft], default: m}
+            speed: {type: string, enum: [m/s, ft/s, kt], default: m/s}
+        x0: {type: number}
+        z0: {type: number}
+        dx: {type: number, exclusiveMinimum: true, minimum: 0}
+        dz: {type: number, exclusiveMinimum: true, minimum: 0}
+        nx: {type: integer, minimum: 2}
+        nz: {type: integer, minimum: 2}
+        u: {type: array, items: {type: number}, maxItems: 250000, description: 'Horizontal wind, nx*nz values, x fastest.'}
+        w: {type: array, items: {type: number}, maxItems: 250000, description: 'Vertical wind (up positive), nx*nz values.'}
+    WindFieldMeta:
+      type: object
+      required: [id, name, units, nx, nz, nodes, x0, z0, dx, dz, x_max, z_max, created_at, links]
+      properties:
+        id: {type: string, description: '"wf_<n>"'}
+        name: {type: string}
+        units:
+          type: object
+          properties:
+            length: {type: string}
+            speed: {type: string}
+        nx: {type: integer}
+        nz: {type: integer}
+        nodes: {type: integer, description: nx*nz}
+        x0: {type: number}
+        z0: {type: number}
+        dx: {type: number}
+        dz: {type: number}
+        x_max: {type: number, description: x0 + (nx-1) dx, in the field's length unit}
+        z_max: {type: number, description: z0 + (nz-1) dz}
+        created_at: {type: string, format: date-time}
+        links: {type: object, properties: {self: {type: string}}}
     Surface:
       type: object
       required: [x, y, cp]
@@ -512,7 +801,10 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     NotFound:
-      description: No such job or resource.
+      description: |
+        No such job or resource (`job-not-found`, `not-found`); for /table and /plot.svg of a
+        single or station case `not-a-sweep`, for /cp and /cp.svg of a sweep
+        `not-a-single-case`.
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
@@ -531,7 +823,7 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     TooLarge:
-      description: The body is larger than --max-body.
+      description: The body is larger than --max-body (jobs) or 16 MiB (wind fields).
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}

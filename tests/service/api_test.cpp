@@ -126,7 +126,8 @@ TEST(Api, SchemasAndOpenApiDocument) {
   for (const char* path : {"/v1/jobs:", "/v1/jobs:batch:", "/v1/jobs/{id}:", "/v1/jobs/{id}/result:",
                            "/v1/jobs/{id}/cp:", "/v1/jobs/{id}/cp.svg:", "/v1/jobs/{id}/cancel:",
                            "/v1/schema/case:", "/v1/schema/result:", "/v1/openapi.yaml:", "/healthz:",
-                           "/readyz:", "/metrics:", "  /:"})
+                           "/readyz:", "/metrics:", "  /:", "/v1/jobs/{id}/table:", "/v1/jobs/{id}/plot.svg:",
+                           "/v1/windfields:", "/v1/windfields/{id}:"})
     EXPECT_NE(o->body.find(path), std::string::npos) << path;
 }
 
