@@ -859,9 +859,11 @@
         const stored = await stored_field(field.id);
         if (token !== wind_draw_token) return;
         made = fields.gridded_wind(stored);
-        note = `Stored field “${stored.name || field.id}” (${stored.nx} × ${stored.nz} nodes). ${note}`;
+        note = `Stored field “${stored.name || field.id}” (${stored.nx} × ${stored.nz} nodes; dashed box: its extent, ` +
+          `outside which the edge's wind holds). ${note}`;
       } else if (field.type === 'grid') {
         made = fields.gridded_wind({ ...field, units });
+        note = `Gridded field given in the case (dashed box: its extent). ${note}`;
       } else {
         const targets = {};
         for (const [key, factor] of [['radius', L], ['max_outflow', S], ['max_outflow_altitude', L], ['outflow_depth', L], ['x_center', L]]) {

@@ -207,6 +207,14 @@ window.shearfoil_fields = (() => {
     }
     svg.append(arrows);
 
+    // A grid's extent: outside it the wind is the edge's (clamped).
+    if (model.kind === 'grid') {
+      svg.append(svg_element('rect', {
+        x: sx(model.x0 / L), y: sy(model.z1 / L), width: sx(model.x1 / L) - sx(model.x0 / L),
+        height: sy(model.z0 / L) - sy(model.z1 / L), class: 'grid-extent',
+      }));
+    }
+
     // The flight paths and the station.
     const path_group = svg_element('g', { class: 'paths' });
     paths.forEach((p, k) => {

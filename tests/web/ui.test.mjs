@@ -371,6 +371,18 @@ test('a microburst flight sweep from the form draws the wind field, Cl\' and Cm\
   assert.ok(low[2] < low[0] && low[2] < low[4], `lift drops at the centre: ${low.join(', ')}`);
   assert.match(await page.textContent('#sweep-legend'), /250 ft[\s\S]*1250 ft[\s\S]*uniform/);
 
+  // The page's microburst (drawn in the browser) is the server's: the same
+  // winds at every station of the table (ft and m/s here).
+  const [ix, iz, iu, iw] = ['x', 'altitude', 'wind_u', 'wind_w'].map((name) => table.columns.indexOf(name));
+  const browser_winds = await page.evaluate((points) => {
+    const { model } = window.shearfoil_fields.make_microburst({});
+    return points.map(([x, z]) => model.at(x * 0.3048, z * 0.3048));
+  }, table.rows.map((row) => [row[ix], row[iz]]));
+  table.rows.forEach((row, k) => {
+    assert.ok(Math.abs(browser_winds[k][0] - row[iu]) < 1e-6 && Math.abs(browser_winds[k][1] - row[iw]) < 1e-6,
+      `wind at x ${row[ix]} ft, z ${row[iz]} ft: page (${browser_winds[k]}), server (${row[iu]}, ${row[iw]})`);
+  });
+
   // The wind map of the result shows both paths.
   assert.equal(await page.locator('#wind-plot line.flight-path').count(), 2);
 
