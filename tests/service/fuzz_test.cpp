@@ -1,13 +1,16 @@
 // 10 000 randomly mutated case documents (fixed seed) against the real server:
 // every invalid one is answered 4xx problem+json naming its fields and creates
 // no job, every valid one is accepted (202); the server neither crashes nor
-// hangs. The oracle for "valid" is the contract itself (parse_case), so the
-// test checks that the HTTP layer is faithful to it, whatever the mutation.
+// hangs. The oracle for "valid" is the contract itself (parse_case, with a
+// resolver reading the server's store for stored wind fields), so the test
+// checks that the HTTP layer is faithful to it, whatever the mutation. The
+// same for mutated wind-field documents (parse_windfield) and CSV bodies.
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "contract/case_json.hpp"
+#include "service/windfields.hpp"
 #include "service_test_support.hpp"
 
 namespace shearfoil::server {
@@ -42,7 +45,27 @@ std::vector<json> seeds() {
                {"iteration", {{"max", 20}, {"tolerance", 1e-3}}},
                {"name", "fuzz seed"},
                {"priority", 3}});
+  // Issue 4: a polar, a flight through the built-in microburst, a station on a
+  // stored field (wf_1, stored by the test before it starts).
+  s.push_back({{"airfoil", {{"type", "naca4"}, {"code", "0012"}}},
+               {"onset", {{"type", "uniform"}, {"speed", 1.0}}},
+               {"sweep", {{"type", "polar"}, {"alpha_deg", {{"from", -4}, {"to", 8}, {"step", 2}}}}}});
+  s.push_back({{"airfoil", {{"type", "naca4"}, {"code", "2412"}}},
+               {"alpha_deg", 2.0},
+               {"onset", {{"type", "wind_field"}, {"field", {{"type", "microburst"}, {"radius", 1200}}},
+                          {"units", {{"length", "ft"}, {"speed", "kt"}}}, {"airspeed", 150}}},
+               {"sweep", {{"type", "flight"}, {"x", {-1000, 0, 1000}}, {"altitudes", {250, 750}}}}});
+  s.push_back({{"airfoil", {{"type", "naca4"}, {"code", "0012"}}},
+               {"onset", {{"type", "wind_field"}, {"field", {{"type", "stored"}, {"id", "wf_1"}}},
+                          {"station", {{"x", 0}, {"altitude", 60}}}}}});
   return s;
+}
+
+// A small stored field for the seeds above and the wind-field fuzz.
+json small_field() {
+  return {{"name", "fuzz field"}, {"units", {{"length", "m"}, {"speed", "m/s"}}},
+          {"x0", -300}, {"z0", 0}, {"dx", 100}, {"dz", 40}, {"nx", 7}, {"nz", 4},
+          {"u", std::vector<double>(28, 3.0)}, {"w", std::vector<double>(28, -1.0)}};
 }
 
 class mutator {
@@ -127,7 +150,7 @@ class mutator {
         target = std::vector<int>{-1, 0, 1, 2, 3, 4, 5, 1000, 2000, 2001, 2002, 321, 322}[pick(13)];
         break;
       case 5:  // replace a subtree with another seed's subtree
-        target = seeds()[pick(6)];
+        target = seeds()[static_cast<std::size_t>(pick(static_cast<int>(seeds().size())))];
         break;
       default:  // swap in a different discriminator
         if (target.is_string()) target = random_value();
@@ -160,6 +183,10 @@ TEST(Fuzz, TenThousandMutatedCasesAreAnsweredFaithfully) {
   test_server s([](service_config& c) { c.workers = 0; });
   auto client = s.client();
   client.set_keep_alive(true);
+  auto stored = client.Post("/v1/windfields", small_field().dump(), "application/json");
+  ASSERT_TRUE(stored);
+  ASSERT_EQ(stored->status, 201) << stored->body;
+  const auto resolver = store_resolver(s.store());
   mutator m(20261213u);
   const auto base = seeds();
   int valid = 0, invalid = 0, malformed = 0;
@@ -171,7 +198,7 @@ TEST(Fuzz, TenThousandMutatedCasesAreAnsweredFaithfully) {
     // The oracle.
     auto doc = json::parse(body, nullptr, false);
     std::optional<parsed_case> expected;
-    if (!doc.is_discarded()) expected = parse_case(doc);
+    if (!doc.is_discarded()) expected = parse_case(doc, resolver);
 
     auto r = client.Post("/v1/jobs", body, "application/json");
     ASSERT_TRUE(r) << "no answer to document " << i << ": " << body;
@@ -220,6 +247,95 @@ TEST(Fuzz, TenThousandMutatedCasesAreAnsweredFaithfully) {
   auto h = client.Get("/healthz");
   ASSERT_TRUE(h);
   EXPECT_EQ(h->status, 200);
+}
+
+// Mutated wind-field documents (JSON) and CSV bodies: valid ones are stored
+// (201), invalid ones answered 422 with the contract's pointers, malformed
+// ones 400; never a 5xx, and exactly the valid ones stored.
+TEST(Fuzz, MutatedWindFieldsAreAnsweredFaithfully) {
+  test_server s([](service_config& c) { c.workers = 0; });
+  auto client = s.client();
+  client.set_keep_alive(true);
+  mutator m(4u);
+  const json base = small_field();
+  int stored = 0, invalid = 0, malformed = 0;
+  for (int i = 0; i < 2000; ++i) {
+    bool text_level = false;
+    const std::string body = m.mutate(base, text_level);
+    auto doc = json::parse(body, nullptr, false);
+    std::optional<parsed_windfield> expected;
+    if (!doc.is_discarded()) expected = parse_windfield(doc);
+    auto r = client.Post("/v1/windfields", body, "application/json");
+    ASSERT_TRUE(r) << "no answer to document " << i << ": " << body;
+    ASSERT_LT(r->status, 500) << body << "\n" << r->body;
+    if (expected && expected->errors.empty()) {
+      ASSERT_EQ(r->status, 201) << "valid field " << i << " refused: " << body << "\n" << r->body;
+      ++stored;
+      continue;
+    }
+    ASSERT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
+    auto problem = json::parse(r->body, nullptr, false);
+    ASSERT_TRUE(problem.is_object() && problem["errors"].is_array() && !problem["errors"].empty()) << r->body;
+    if (!expected) {
+      ASSERT_EQ(r->status, 400) << body;
+      ++malformed;
+      continue;
+    }
+    ASSERT_EQ(r->status, 422) << body << "\n" << r->body;
+    std::vector<std::string> got, want;
+    for (auto& e : problem["errors"]) got.push_back(e["pointer"]);
+    for (auto& e : expected->errors) want.push_back(e.pointer);
+    ASSERT_EQ(got, want) << body;
+    ++invalid;
+  }
+  // CSV: lines dropped, duplicated, fields garbled, bytes flipped.
+  std::vector<std::string> lines = {"x,z,u,w"};
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 4; ++k)
+      lines.push_back(std::to_string(k * 50) + "," + std::to_string(j * 20) + ",1.5,-0.5");
+  int csv_stored = 0, csv_refused = 0;
+  for (int i = 0; i < 1000; ++i) {
+    auto copy = lines;
+    const int edits = m.pick(3);
+    for (int e = 0; e < edits; ++e) {
+      auto at = static_cast<std::size_t>(m.pick(static_cast<int>(copy.size())));
+      switch (m.pick(5)) {
+        case 0: copy.erase(copy.begin() + static_cast<long>(at)); break;
+        case 1: copy.insert(copy.begin() + static_cast<long>(at), copy[at]); break;
+        case 2: copy[at] += ",9"; break;
+        case 3: copy[at] = "\"" + copy[at]; break;
+        default:
+          if (!copy[at].empty())
+            copy[at][static_cast<std::size_t>(m.pick(static_cast<int>(copy[at].size())))] = "x,.\"\x01\xff 9e"[m.pick(9)];
+      }
+      if (copy.empty()) break;
+    }
+    std::string body;
+    for (auto& l : copy) body += l + (m.pick(2) ? "\n" : "\r\n");
+    auto r = client.Post("/v1/windfields?length=ft", body, "text/csv");
+    ASSERT_TRUE(r) << body;
+    ASSERT_LT(r->status, 500) << body << "\n" << r->body;
+    if (r->status == 201) {
+      ++csv_stored;
+      continue;
+    }
+    ASSERT_TRUE(r->status == 400 || r->status == 422) << r->status << " " << body;
+    ASSERT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
+    // A 422 is exactly what the contract says about the body.
+    if (r->status == 422) {
+      auto want = windfield_from_csv(body, "ft", "", "");
+      ASSERT_FALSE(want.errors.empty()) << body;
+      ASSERT_EQ(json::parse(r->body)["errors"][0]["pointer"], want.errors[0].pointer) << body;
+    }
+    ++csv_refused;
+  }
+  std::printf("windfield fuzz: JSON %d stored, %d invalid, %d malformed; CSV %d stored, %d refused\n", stored,
+              invalid, malformed, csv_stored, csv_refused);
+  EXPECT_GT(stored, 50);
+  EXPECT_GT(invalid, 500);
+  EXPECT_GT(csv_stored, 50);
+  EXPECT_GT(csv_refused, 200);
+  EXPECT_EQ(json::parse(client.Get("/v1/windfields?limit=1")->body)["total"], stored + csv_stored);
 }
 
 }  // namespace
