@@ -14,6 +14,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <sstream>
 
 #include "contract/cases.hpp"
@@ -156,7 +158,7 @@ TEST_F(Cli, SolveUsageErrors) {
     auto r = run(args);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_TRUE(one_line(r.err)) << args << ": " << r.err;
-    EXPECT_EQ(r.out, "") << args;
+    EXPECT_TRUE(r.out.empty()) << args;
   }
 }
 
@@ -352,6 +354,194 @@ TEST_F(Cli, SolverFailureExitsThreeWithTheResult) {
   EXPECT_THAT(r.err, StartsWith("shearfoil: solver failed: "));
   json j = parse_result(r);
   EXPECT_THAT(j["status"].get<std::string>(), ::testing::AnyOf("bad_geometry", "singular"));
+}
+
+// ---------------------------------------------------------------- wind fields and sweeps (issue 4)
+
+TEST_F(Cli, WindFieldCasesThatNeedTheService) {
+  json stored = json::parse(R"({"airfoil": {"type": "joukowski"},
+    "onset": {"type": "wind_field", "field": {"type": "stored", "id": "wf_abc"}}})");
+  auto r = solve(stored);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "shearfoil: invalid case: /onset/field/id: stored wind fields need the service\n");
+  json flight = json::parse(R"({"airfoil": {"type": "joukowski"}, "onset": {"type": "uniform"},
+    "sweep": {"type": "flight", "x": [0], "altitudes": [100]}})");
+  r = solve(flight);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "shearfoil: invalid case: /sweep/type: a flight sweep needs a wind_field onset\n");
+  json grid = json::parse(R"({"airfoil": {"type": "joukowski"}, "onset": {"type": "wind_field",
+    "field": {"type": "grid", "x0": 0, "z0": 0, "dx": 1, "dz": 1, "nx": 3, "nz": 3,
+              "u": [0, 0, 0, 0, 0, 0, 0, 0], "w": [0, 0, 0, 0, 0, 0, 0, 0, 0]}}})");
+  r = solve(grid);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "shearfoil: invalid case: /onset/field/u: expected 9 values (nx*nz), found 8\n");
+}
+
+TEST_F(Cli, PolarPrintsASweepResultAndItsTable) {
+  json polar = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"},
+    "sweep": {"type": "polar", "alpha_deg": {"from": -2, "to": 2, "step": 1}}})");
+  auto r = solve(polar);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  json j = parse_result(r);
+  EXPECT_EQ(j["kind"], "polar");
+  EXPECT_EQ(j["rows"], 5);
+  const json& rows = j["table"]["rows"];
+  // Symmetric section: Cl(-a) = -Cl(a), Cl(0) = 0, slope near 2 pi per radian (thickness adds a little).
+  EXPECT_NEAR(rows[2][1].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(rows[0][1].get<double>(), -rows[4][1].get<double>(), 1e-5);  // (the paneling is not exactly symmetric)
+  const double slope = (rows[3][1].get<double>() - rows[1][1].get<double>()) / (2 * std::numbers::pi / 180);
+  EXPECT_GT(slope, 2 * std::numbers::pi);
+  EXPECT_LT(slope, 1.15 * 2 * std::numbers::pi);
+
+  r = solve(polar, "--table");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out), j["table"]);
+  r = solve(polar, "--csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, server::table_to_csv(j["table"]));
+  EXPECT_THAT(r.out, StartsWith("alpha_deg,cl,cd,cm_le,cm_c4,converged,iterations,status,message\r\n-2,"));
+
+  r = solve(minimal_case(), "--table");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("need a sweep case"));
+}
+
+TEST_F(Cli, StationSolve) {
+  json station = json::parse(R"({"airfoil": {"type": "joukowski"}, "domain": {"grid": 21},
+    "onset": {"type": "wind_field", "units": {"length": "ft"}, "station": {"x": 1000, "altitude": 500}}})");
+  auto r = solve(station);
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = parse_result(r);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["station"]["x"], 1000.0);
+  // Past the axis the outflow is a tailwind flying +x: slower relative wind.
+  EXPECT_GT(j["station"]["wind_u"].get<double>(), 0.0);
+  EXPECT_LT(j["station"]["local_speed"].get<double>(), 1.0);
+}
+
+// `shearfoil windfield` prints a document that parse_windfield accepts, with
+// the microburst's winds at the nodes, in the units asked for.
+TEST_F(Cli, WindfieldDocumentReproducesTheMicroburst) {
+  auto r = run("windfield --length ft --speed kt --nx 9 --nz 5 --x-min -2000 --x-max 2000 --z-min 0 --z-max 1000 "
+               "--radius 3000 --max-outflow 20 --max-outflow-altitude 200 --outflow-depth 700 --x-center 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto p = server::parse_windfield(json::parse(r.out));
+  ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
+  const json& d = p.normalized;
+  EXPECT_EQ(d["units"], json::parse(R"({"length": "ft", "speed": "kt"})"));
+  EXPECT_EQ(d["nx"], 9);
+  EXPECT_EQ(d["nz"], 5);
+  EXPECT_EQ(d["dx"], 500.0);
+  EXPECT_EQ(d["dz"], 250.0);
+  const double ft = 0.3048, kt = 1852.0 / 3600.0;
+  solver::microburst_targets t;
+  t.radius = 3000 * ft;
+  t.max_outflow = 20 * kt;
+  t.max_outflow_altitude = 200 * ft;
+  t.outflow_depth = 700 * ft;
+  t.x_center = 100 * ft;
+  const solver::microburst m = solver::make_microburst(t);
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 9; ++i) {
+      const solver::earth_wind w = m.at((-2000 + 500 * i) * ft, 250 * j * ft);
+      const std::size_t k = static_cast<std::size_t>(j * 9 + i);
+      EXPECT_NEAR(d["u"][k].get<double>(), w.u / kt, 1e-12 * (1 + std::abs(w.u / kt))) << i << "," << j;
+      EXPECT_NEAR(d["w"][k].get<double>(), w.w / kt, 1e-12 * (1 + std::abs(w.w / kt))) << i << "," << j;
+    }
+  // Through the solver's grid (SI) the winds are the microburst's at the nodes.
+  const solver::gridded_wind g = server::gridded_wind_from_document(d);
+  const solver::earth_wind at = g.at(g.x0 + 3 * g.dx, g.z0 + 2 * g.dz);
+  const solver::earth_wind exact = m.at((-2000 + 1500) * ft, 500 * ft);
+  EXPECT_NEAR(at.u, exact.u, 1e-12);
+  EXPECT_NEAR(at.w, exact.w, 1e-12);
+
+  // The CSV form is the same grid.
+  auto c = run("windfield --csv --length ft --speed kt --nx 9 --nz 5 --x-min -2000 --x-max 2000 --z-min 0 "
+               "--z-max 1000 --radius 3000 --max-outflow 20 --max-outflow-altitude 200 --outflow-depth 700 "
+               "--x-center 100");
+  ASSERT_EQ(c.code, 0) << c.err;
+  auto q = server::windfield_from_csv(c.out, "ft", "kt", d["name"].get<std::string>());
+  ASSERT_TRUE(q.errors.empty()) << describe(q.errors);
+  EXPECT_EQ(q.normalized, d);
+
+  // --onset: a wind_field onset that a case accepts.
+  auto o = run("windfield --onset --nx 3 --nz 3");
+  ASSERT_EQ(o.code, 0) << o.err;
+  json doc = {{"airfoil", {{"type", "joukowski"}}}, {"onset", json::parse(o.out)}};
+  auto pc = server::parse_case(doc);
+  EXPECT_TRUE(pc.errors.empty()) << describe(pc.errors);
+}
+
+TEST_F(Cli, WindfieldBadOptions) {
+  for (const char* args : {"windfield --nx 1", "windfield --nx 600 --nz 600", "windfield --length km",
+                           "windfield --speed mph", "windfield --radius -1", "windfield --x-min 5 --x-max 1",
+                           "windfield --max-outflow-altitude 1000", "windfield --nx", "windfield --nx ten",
+                           "windfield --frobnicate", "windfield --csv --onset"}) {
+    auto r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_TRUE(one_line(r.err)) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  auto h = run("windfield --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_THAT(h.out, HasSubstr("Oseguera"));
+}
+
+// The shipped examples run in one command each, and the sample field files
+// are what the script makes.
+TEST_F(Cli, ShippedExamples) {
+  const fs::path examples = fs::path(SHEARFOIL_SOURCE_DIR) / "examples";
+  for (const char* name : {"naca0012-polar.json", "microburst-station.json", "microburst-crossing.json",
+                           "microburst-crossing-alpha5.json", "sample-field-crossing.json"}) {
+    auto r = run("solve " + quote((examples / name).string()));
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    json j = parse_result(r);
+    EXPECT_EQ(j["status"], "ok") << name;
+    if (j.contains("failed_rows")) {
+      EXPECT_EQ(j["failed_rows"], 0) << name;
+    }
+    if (std::string(name) == "naca0012-polar.json") {
+      EXPECT_EQ(j["rows"], 17);
+    }
+    if (std::string(name).find("crossing") == std::string::npos) continue;
+    // Lift drops passing the centre at every altitude: the lowest Cl' on the
+    // path against the first station's, 20-60 % at alpha 0 and 5 (the
+    // dissertation's range) for the built-in microburst.
+    const json& t = j["table"];
+    ASSERT_EQ(t["columns"][7], "cl_prime");
+    std::map<double, std::pair<double, double>> by_altitude;  // first, lowest
+    for (const auto& row : t["rows"]) {
+      const double a = row[0].get<double>(), cl = row[7].get<double>();
+      auto it = by_altitude.find(a);
+      if (it == by_altitude.end()) by_altitude[a] = {cl, cl};
+      else it->second.second = std::min(it->second.second, cl);
+    }
+    EXPECT_EQ(by_altitude.size(), 4u) << name;
+    for (const auto& [a, v] : by_altitude) {
+      const double drop = 1 - v.second / v.first;
+      EXPECT_GT(drop, 0.1) << name << " at " << a;
+      EXPECT_LT(drop, 0.8) << name << " at " << a;
+    }
+  }
+  // The sample files: the JSON and CSV forms are one grid, 49 x 17 in ft and kt.
+  const std::string json_text = slurp(examples / "fields" / "microburst-sample.json");
+  auto a = server::parse_windfield(json::parse(json_text));
+  ASSERT_TRUE(a.errors.empty()) << describe(a.errors);
+  EXPECT_EQ(a.normalized["nx"], 49);
+  EXPECT_EQ(a.normalized["nz"], 17);
+  EXPECT_EQ(a.normalized["x0"], -6000.0);
+  EXPECT_EQ(a.normalized["units"]["speed"], "kt");
+  auto b = server::windfield_from_csv(slurp(examples / "fields" / "microburst-sample.csv"), "ft", "kt",
+                                      a.normalized["name"].get<std::string>());
+  ASSERT_TRUE(b.errors.empty()) << describe(b.errors);
+  EXPECT_EQ(b.normalized, a.normalized);
+  auto regenerated = run("windfield --length ft --speed kt --nx 49 --nz 17 --x-min -6000 --x-max 6000 --z-min 0 "
+                         "--z-max 2000 --name " + quote(a.normalized["name"].get<std::string>()));
+  ASSERT_EQ(regenerated.code, 0);
+  EXPECT_EQ(regenerated.out, json_text) << "examples/fields is stale: run scripts/make-sample-field.sh";
 }
 
 }  // namespace
