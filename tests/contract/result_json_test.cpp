@@ -126,6 +126,55 @@ TEST(ResultJson, NonFiniteValuesNeverBecomeNumbers) {
   EXPECT_EQ(errors[1].pointer, "/panels/cp/1");
 }
 
+// The result schema's second form: a sweep result (and its errors, narrowed
+// to the form the document is closest to).
+TEST(ResultJson, SweepResultsAgainstTheResultSchema) {
+  json polar = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"},
+                               "sweep": {"type": "polar", "alpha_deg": [0, 2]}})");
+  auto parsed = server::parse_case(polar);
+  ASSERT_TRUE(parsed.value) << describe(parsed.errors);
+  json j = server::run_case(parsed).result;
+  EXPECT_TRUE(check_against_schema("schema/result.schema.json", j).empty())
+      << describe(check_against_schema("schema/result.schema.json", j));
+  EXPECT_FALSE(j.contains("cl"));
+  EXPECT_EQ(j["kind"], "polar");
+
+  json broken = j;
+  broken["table"].erase("units");
+  auto errors = check_against_schema("schema/result.schema.json", broken);
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_EQ(errors[0].pointer, "/table/units");
+  broken = j;
+  broken["kind"] = "tornado";
+  errors = check_against_schema("schema/result.schema.json", broken);
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_EQ(errors[0].pointer, "/kind");
+  broken = j;
+  broken["failed_rows"] = -1;
+  errors = check_against_schema("schema/result.schema.json", broken);
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_EQ(errors[0].pointer, "/failed_rows");
+}
+
+// A single result may carry a station; its computed values may be null, its position may not.
+TEST(ResultJson, StationObjectInTheSingleResult) {
+  json j = result_to_json(sample_result(), json::object());
+  j["station"] = {{"x", -1000}, {"altitude", 250}, {"wind_u", -4.5}, {"wind_w", -1.7}, {"local_speed", 1.04},
+                  {"flow_angle_deg", -0.95}, {"cl_prime", 0.62}, {"cm_le_prime", -0.33}, {"cm_c4_prime", -0.17}};
+  EXPECT_TRUE(check_against_schema("schema/result.schema.json", j).empty())
+      << describe(check_against_schema("schema/result.schema.json", j));
+  j["station"]["cl_prime"] = nullptr;
+  EXPECT_TRUE(check_against_schema("schema/result.schema.json", j).empty());
+  j["station"]["x"] = nullptr;
+  auto errors = check_against_schema("schema/result.schema.json", j);
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_EQ(errors[0].pointer, "/station/x");
+  j["station"].erase("x");
+  j["station"]["y"] = 3;
+  errors = check_against_schema("schema/result.schema.json", j);
+  EXPECT_EQ(errors.size(), 2u) << describe(errors);
+}
+
 TEST(Schemas, EmbeddedAndDraft07) {
   for (const char* path : {"schema/case.schema.json", "schema/result.schema.json"}) {
     auto text = server::find_asset(path);
