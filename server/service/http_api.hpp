@@ -1,11 +1,16 @@
-// The HTTP routes of the service (issue 3), installed on a cpp-httplib server.
+// The HTTP routes of the service (issues 3 and 4), installed on a cpp-httplib
+// server: jobs and their results, Cp, sweep tables and plots, stored wind
+// fields (schema/openapi.yaml documents every route).
 //
 // Routing is done here rather than by httplib's per-method tables, so that a
 // known path with the wrong method answers 405 with an Allow header and an
 // unknown path 404, both as problem+json. Order of checks for each request:
 // route (404) -> method (405) -> bearer token on mutating methods (401) ->
-// draining (503 on POST) -> the handler. A POST body is JSON whatever its
-// Content-Type says (multipart/form-data excepted: 415). Store failures become
+// draining (503 on POST) -> the handler. A job's POST body is JSON whatever
+// its Content-Type says (multipart/form-data excepted: 415); a wind field's is
+// JSON or CSV by its Content-Type (anything else 415). Body limits: max_body
+// for jobs, max_windfield_body (16 MiB) for wind fields, checked against
+// Content-Length before reading and while reading (413). Store failures become
 // 503 (busy, with Retry-After) or 507 (disk full); any other exception a 500;
 // nothing escapes.
 #pragma once

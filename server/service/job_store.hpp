@@ -1,4 +1,5 @@
-// The job queue and its results, in one SQLite database file (WAL mode).
+// The job queue and its results, and the stored wind fields, in one SQLite
+// database file (WAL mode).
 //
 // This is the only state shared by the HTTP threads and the workers: a job's
 // case, status, progress, error and result all live in the database, so a
@@ -19,6 +20,10 @@
 // rolled back. store_options has seams for tests: a clock, a hook that can fail
 // any transaction before it starts or just before it commits, and a page limit
 // that makes SQLite report a full disk for real.
+//
+// Schema versions (PRAGMA user_version): 1 = issue 3; 2 = issue 4 (jobs.kind,
+// sweep rows and progress columns, the windfields table). Opening an older
+// file upgrades it in place in the opening transaction; a newer one is refused.
 #pragma once
 
 #include <cstdint>
@@ -154,12 +159,12 @@ struct store_options {
   // off: the owner then calls checkpoint() from a thread of its own.
   bool auto_checkpoint = true;
   // Test seams.
-  std::function<std::int64_t()> clock;  // milliseconds since the epoch; default: system clock
+  std::function<std::int64_t()> clock = {};  // milliseconds since the epoch; default: system clock
   // Called with the operation name before each write transaction begins
   // ("submit", "claim", ...) and with "commit:<name>" just before it commits;
   // a non-zero SQLite code makes that step fail as if SQLite had returned it.
-  std::function<int(std::string_view operation)> fault;
-  std::optional<std::int64_t> max_page_count;  // PRAGMA max_page_count on every connection
+  std::function<int(std::string_view operation)> fault = {};
+  std::optional<std::int64_t> max_page_count = {};  // PRAGMA max_page_count on every connection
 };
 
 class job_store {

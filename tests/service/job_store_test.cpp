@@ -219,6 +219,29 @@ TEST_F(JobStore, SweepProgressSummariesAndCanceledSweepsKeepTheirRows) {
   EXPECT_FALSE(r->sweep);
 }
 
+TEST(JobStoreFaults, AFailedWindFieldInsertStoresNothing) {
+  temp_dir dir;
+  store_options o;
+  o.path = dir.file("jobs.db");
+  std::atomic<int> fail_with{SQLITE_OK};
+  o.fault = [&](std::string_view op) { return op == "commit:windfield_insert" ? fail_with.load() : SQLITE_OK; };
+  job_store store(o);
+  windfield_meta m;
+  m.nx = m.nz = 2;
+  fail_with = SQLITE_FULL;
+  try {
+    store.insert_windfield(m, "{}");
+    FAIL() << "no error";
+  } catch (const store_error& e) {
+    EXPECT_TRUE(e.disk_full());
+  }
+  fail_with = SQLITE_BUSY;
+  EXPECT_THROW(store.insert_windfield(m, "{}"), store_error);
+  EXPECT_EQ(store.list_windfields(10, 0).total, 0);
+  fail_with = SQLITE_OK;
+  EXPECT_EQ(store.insert_windfield(m, "{}").id, 1);  // the failed ones used no id
+}
+
 TEST(JobStoreMigration, AVersionOneFileGainsTheWindfieldsTableAndSweepColumns) {
   temp_dir dir;
   const std::string path = dir.file("v1.db");

@@ -578,6 +578,28 @@ TEST(Sweeps, CancelStopsALongFlightBetweenStationsAndKeepsItsRows) {
   EXPECT_EQ(wait_terminal(c, submit(c, quick))["status"], "succeeded");
 }
 
+TEST(Sweeps, ASingleCaseThroughRunCaseReportsIterationsAndCancels) {
+  test_server s([](service_config& c) {
+    c.workers = 1;
+    c.progress_interval_seconds = 0.02;
+  });
+  auto c = s.client();
+  const std::string id = submit(c, slow_case());
+  json job = poll_job(c, id, [](const json& j) {
+    return j.contains("progress") && j["progress"].value("iteration", 0) >= 2;
+  });
+  ASSERT_EQ(job["status"], "running") << job.dump().substr(0, 300);
+  EXPECT_EQ(job["kind"], "single");
+  EXPECT_TRUE(job["progress"]["residual"].is_number());
+  EXPECT_FALSE(job["progress"].contains("done"));
+  const auto t0 = clock_type::now();
+  ASSERT_EQ(c.Post(("/v1/jobs/" + id + "/cancel").c_str())->status, 202);
+  job = wait_terminal(c, id, std::chrono::seconds(20));
+  EXPECT_EQ(job["status"], "canceled");
+  EXPECT_LT(clock_type::now() - t0, std::chrono::seconds(3));
+  expect_problem(c.Get(("/v1/jobs/" + id + "/result").c_str()), 409, "no partial single result");
+}
+
 TEST(Sweeps, StoredIdsAreResolvedAtSubmission) {
   test_server s([](service_config& c) { c.workers = 0; });
   auto c = s.client();
