@@ -2,7 +2,7 @@
 # (config, Cp output, logs, metrics), and the HTTP API against the real server
 # on 127.0.0.1 (in-process on an ephemeral port, or `shearfoil serve` as a
 # subprocess for the crash and shutdown tests).
-set(_service_test_defs SHEARFOIL_EXE="$<TARGET_FILE:shearfoil>")
+set(_service_test_defs SHEARFOIL_EXE="$<TARGET_FILE:shearfoil>" SHEARFOIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 shearfoil_add_test(service_job_store_test
   SOURCES job_store_test.cpp
@@ -39,3 +39,6 @@ endforeach()
 # These run the real executable (`shearfoil solve` for comparison, `serve` as a subprocess).
 add_dependencies(service_process_test shearfoil)
 add_dependencies(service_api_test shearfoil)
+# `ctest -L service` runs every test of this directory (test names are the
+# GoogleTest suite.test names, which do not say "service").
+set_property(DIRECTORY PROPERTY LABELS service)

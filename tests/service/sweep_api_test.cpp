@@ -661,6 +661,44 @@ TEST(Sweeps, TableAndPlotAnswer404ForSingleCasesAnd409UntilFinished) {
   EXPECT_EQ(list["jobs"][1]["kind"], "single");
 }
 
+TEST(Sweeps, TheShippedSampleFieldUploadsAsCsvOrJsonAndFliesLikeTheInlineExample) {
+  const fs::path root = SHEARFOIL_SOURCE_DIR;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string csv = slurp(root / "examples/fields/microburst-sample.csv");
+  const std::string field_json = slurp(root / "examples/fields/microburst-sample.json");
+  const json example = json::parse(slurp(root / "examples/sample-field-crossing.json"), nullptr, false);
+  ASSERT_FALSE(csv.empty());
+  ASSERT_FALSE(field_json.empty());
+  ASSERT_TRUE(example.is_object());
+
+  test_server s([](service_config& c) { c.workers = 2; });
+  auto c = s.client();
+  auto from_csv = c.Post("/v1/windfields?length=ft&speed=kt&name=sample", csv, "text/csv");
+  ASSERT_TRUE(from_csv);
+  ASSERT_EQ(from_csv->status, 201) << from_csv->body;
+  auto from_json = c.Post("/v1/windfields", field_json, "application/json");
+  ASSERT_TRUE(from_json);
+  ASSERT_EQ(from_json->status, 201) << from_json->body;
+  auto a = body_json(c.Get(body_json(from_csv)["links"]["self"].get<std::string>().c_str()));
+  auto b = body_json(c.Get(body_json(from_json)["links"]["self"].get<std::string>().c_str()));
+  for (const char* k : {"units", "nx", "nz", "x0", "z0", "dx", "dz", "u", "w"}) EXPECT_EQ(a[k], b[k]) << k;
+
+  json on_stored = example;
+  on_stored["onset"]["field"] = stored(body_json(from_csv)["id"]);
+  const std::string inline_id = submit(c, example), stored_id = submit(c, on_stored);
+  json done_inline = wait_terminal(c, inline_id), done_stored = wait_terminal(c, stored_id);
+  ASSERT_EQ(done_inline["status"], "succeeded") << done_inline.dump().substr(0, 300);
+  ASSERT_EQ(done_stored["status"], "succeeded") << done_stored.dump().substr(0, 300);
+  EXPECT_EQ(done_stored["summary"]["failed_rows"], 0);
+  auto t1 = body_json(c.Get(("/v1/jobs/" + inline_id + "/table").c_str()));
+  auto t2 = body_json(c.Get(("/v1/jobs/" + stored_id + "/table").c_str()));
+  ASSERT_EQ(t1["rows"].size(), 84u);  // 21 stations x 4 altitudes
+  EXPECT_EQ(t1["rows"], t2["rows"]);
+}
+
 // ------------------------------------------------------------------ upgrade
 
 TEST(Sweeps, ADatabaseFromIssueThreeIsUpgradedInPlace) {
