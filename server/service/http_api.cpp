@@ -491,24 +491,37 @@ class api {
   }
 
   // Resolves stored wind-field ids for parse_case from the store, each id read
-  // once per request (a batch of cases on one 10 MB field reads it once);
-  // `bytes` accumulates the size of what was resolved.
+  // and parsed once per request (a batch of cases on one 10 MB field reads it
+  // once); `bytes` adds up the text size of every document handed out (the
+  // caller resets it per case: a rough memory cost of that parsed case).
   struct request_resolver {
     job_store& store;
-    std::map<std::string, std::optional<nlohmann::json>> seen;
+    std::map<std::string, std::pair<std::optional<nlohmann::json>, std::size_t>> seen = {};
     std::size_t bytes = 0;
     windfield_resolver get() {
       return [this](const std::string& id) -> std::optional<nlohmann::json> {
         auto it = seen.find(id);
         if (it == seen.end()) {
           std::size_t size = 0;
-          it = seen.emplace(id, store_resolver(store, &size)(id)).first;
-          bytes += size;
+          auto doc = store_resolver(store, &size)(id);
+          it = seen.emplace(id, std::pair{std::move(doc), size}).first;
         }
-        return it->second;
+        bytes += it->second.second;
+        return it->second.first;
       };
     }
   };
+
+  // The size to report to worker_pool::remember for a parsed case, which
+  // counts ~8 bytes of memory per byte of case text: a resolved wind field is
+  // held as doubles, about one byte per byte of its JSON text.
+  static std::size_t remembered_size(const new_job& job, std::size_t field_bytes) {
+    return job.case_json.size() + field_bytes / 8;
+  }
+  // Parsed cases kept in memory (roughly, bytes) while a batch is validated;
+  // beyond this (cases on large wind fields hold their grids) the rest are
+  // parsed again by the worker from the database.
+  static constexpr std::size_t max_kept_parsed_bytes = 32u << 20;
 
   bool query_priority(const Request& req, Response& res, std::optional<int>& priority) {
     if (!req.has_param("priority")) return true;
@@ -563,7 +576,7 @@ class api {
     apply_query_priority(*doc, priority);
     const std::string digest = request_digest("job\n" + doc->dump());
 
-    request_resolver fields{c_.store, {}, 0};
+    request_resolver fields{c_.store};
     parsed_case parsed = parse_case(*doc, fields.get());
     if (!parsed.errors.empty() || !parsed.value) {
       auto errors = parsed.errors;
@@ -576,7 +589,7 @@ class api {
     if (key) idem = idempotency{*key, digest};
     auto out = c_.store.submit(std::span<const new_job>(&job, 1), idem);
     if (out.outcome == submit_outcome::created && c_.workers)
-      c_.workers->remember(out.ids.at(0), std::move(parsed), job.case_json.size() + fields.bytes);
+      c_.workers->remember(out.ids.at(0), std::move(parsed), remembered_size(job, fields.bytes));
     respond_submitted(res, out, std::span<const new_job>(&job, 1), false);
   }
 
@@ -598,21 +611,27 @@ class api {
       return;
     }
     std::vector<new_job> jobs;
-    std::vector<parsed_case> parsed_all;
-    std::vector<std::size_t> field_bytes;
+    std::vector<std::optional<parsed_case>> parsed_all;
+    std::vector<std::size_t> costs;
+    std::size_t kept = 0;
     jobs.reserve(doc->size());
-    request_resolver fields{c_.store, {}, 0};
+    request_resolver fields{c_.store};
     for (std::size_t i = 0; i < doc->size(); ++i) {
       const std::string prefix = "/" + std::to_string(i);
-      const std::size_t before = fields.bytes;
-      fields.seen.clear();  // each case "owns" the cost of the fields it holds
+      fields.bytes = 0;
       parsed_case parsed = parse_case((*doc)[i], fields.get());
       for (auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.message});
       if (parsed.errors.empty() && !parsed.value) errors.push_back({prefix, "invalid case"});
       if (errors.empty()) {
         jobs.push_back(job_of(parsed));
-        parsed_all.push_back(std::move(parsed));
-        field_bytes.push_back(fields.bytes - before);
+        const std::size_t size = remembered_size(jobs.back(), fields.bytes);
+        costs.push_back(size);
+        if (kept + 8 * size <= max_kept_parsed_bytes) {
+          kept += 8 * size;
+          parsed_all.push_back(std::move(parsed));
+        } else {
+          parsed_all.push_back(std::nullopt);
+        }
       }
     }
     if (!errors.empty()) {
@@ -624,7 +643,7 @@ class api {
     auto out = c_.store.submit(jobs, idem);
     if (out.outcome == submit_outcome::created && c_.workers)
       for (std::size_t i = 0; i < out.ids.size() && i < parsed_all.size(); ++i)
-        c_.workers->remember(out.ids[i], std::move(parsed_all[i]), jobs[i].case_json.size() + field_bytes[i]);
+        if (parsed_all[i]) c_.workers->remember(out.ids[i], std::move(*parsed_all[i]), costs[i]);
     respond_submitted(res, out, jobs, true);
   }
 
