@@ -143,6 +143,11 @@ run_outcome run_station(const parsed_case& c, const run_control& control) {
   o.x = {w.station.x};
   o.altitudes = {w.station.altitude};
   o.keep_results = true;
+  if (control.iteration || control.progress)
+    o.iteration = [&control](int iteration, double residual) {  // as a single case reports
+      if (control.iteration) control.iteration(iteration, residual);
+      if (control.progress) control.progress(iteration, 0);
+    };
   const solver::crossing_table t = solver::solve_crossing(*w.model, o);
 
   solver::solve_result r;

@@ -226,9 +226,9 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
         solve_result r;
         if (o.model == station_model::rotational) {
           const sampled_onset field([&onset](vec2 p) { return onset.velocity(p); }, c.grid_domain);
-          r = solve(pa, c, field, {nullptr, o.cancel});
+          r = solve(pa, c, field, {o.iteration, o.cancel});
         } else {
-          r = solve(pa, c, {nullptr, o.cancel});
+          r = solve(pa, c, {o.iteration, o.cancel});
         }
         row.status = r.status;
         row.message = r.message;

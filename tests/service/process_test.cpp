@@ -214,7 +214,10 @@ TEST(Process, AJobOutlivingTheGraceIsRequeuedAndTheProcessExitsInTime) {
   const double elapsed = std::chrono::duration<double>(clock_type::now() - t0).count();
   ASSERT_TRUE(code);
   EXPECT_EQ(*code, 0);
-  EXPECT_LE(elapsed, 2.0);
+  // The job would run for minutes; the process is out within the grace plus
+  // one iteration of the 161 x 161 grid (which takes ~1 s on a loaded 2-core
+  // machine) and the exit itself.
+  EXPECT_LE(elapsed, 3.5);
   db_view v(db);
   EXPECT_EQ(v.rows("SELECT status, attempts FROM jobs WHERE id = " + id),
             (std::vector<std::vector<std::string>>{{"queued", "0"}}));

@@ -144,6 +144,9 @@ struct crossing_options {
   std::vector<double> altitudes;  // m, one pass per altitude
   // Called after each station with (stations done, total).
   std::function<void(int, int)> progress;
+  // Passed to each station's solve: called after each rotational iteration
+  // with (iteration, max |delta gamma|) (solve_control::progress).
+  std::function<void(int, double)> iteration;
   // Checked between stations; the remaining rows are marked canceled.
   const std::atomic<bool>* cancel = nullptr;
 };
