@@ -74,16 +74,7 @@ constexpr double max_coordinate = 1e6;      // as in the schema's "point"
 
 // ---------------------------------------------------------------- text helpers
 
-// RFC 6901 escaping of one reference token.
-std::string escape_token(std::string_view t) {
-  std::string out;
-  for (char c : t) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
+using detail::escape_token;  // RFC 6901 (windfield.cpp)
 
 std::string to_pointer(const tokens& path) {
   std::string out;

@@ -52,15 +52,6 @@ std::string shown(std::string_view s, std::size_t limit = 40) {
   return out;
 }
 
-std::string escape_token(std::string_view t) {
-  std::string out;
-  for (char c : t) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
 
 // A JSON number that is not a boolean (nlohmann keeps them apart already) and finite.
 bool finite_number(const json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
@@ -87,6 +78,16 @@ const char* speed_names = "m/s, ft/s or kt";
 }  // namespace
 
 namespace detail {
+
+std::string escape_token(std::string_view t) {
+  std::string out;
+  for (char c : t) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
 
 bool length_unit_of(std::string_view name, solver::length_unit& out) {
   if (name == "m") out = solver::length_unit::m;
@@ -241,7 +242,7 @@ parsed_windfield parse_windfield(const json& body) {
     if (std::any_of(std::begin(known), std::end(known), is) ||
         std::any_of(std::begin(metadata), std::end(metadata), is))
       continue;
-    r.errors.push_back({"/" + escape_token(it.key()), "unknown property '" + shown(it.key()) + "'"});
+    r.errors.push_back({"/" + detail::escape_token(it.key()), "unknown property '" + shown(it.key()) + "'"});
   }
   std::string name;
   if (auto it = body.find("name"); it != body.end()) {
@@ -258,7 +259,7 @@ parsed_windfield parse_windfield(const json& body) {
     } else {
       for (auto u = it->begin(); u != it->end(); ++u)
         if (u.key() != "length" && u.key() != "speed")
-          r.errors.push_back({"/units/" + escape_token(u.key()), "unknown property '" + shown(u.key()) + "'"});
+          r.errors.push_back({"/units/" + detail::escape_token(u.key()), "unknown property '" + shown(u.key()) + "'"});
       solver::length_unit lu;
       solver::speed_unit su;
       if (auto l = it->find("length"); l != it->end()) {

@@ -19,6 +19,9 @@ inline constexpr double max_field_position = 1e7;    // |x0|, |z0|, dx, dz, in t
 inline constexpr double max_field_extent = 1e8;      // |x0 + (nx - 1) dx|, ...
 inline constexpr double max_field_wind = 1e4;        // |u|, |w|, in the field's unit
 
+// RFC 6901 escaping of one JSON-pointer reference token ("~" -> "~0", "/" -> "~1").
+std::string escape_token(std::string_view t);
+
 // "m" / "ft" and "m/s" / "ft/s" / "kt"; false for anything else.
 bool length_unit_of(std::string_view name, solver::length_unit& out);
 bool speed_unit_of(std::string_view name, solver::speed_unit& out);

@@ -13,45 +13,15 @@
 #include "shearfoil/solver.hpp"
 #include "shearfoil/solver/flight.hpp"
 #include "shearfoil/solver/onset.hpp"
+#include "solver/flight_fixtures.hpp"
 
 using namespace shearfoil::solver;
+using namespace shearfoil::solver::testing;
 
 namespace {
 
 constexpr double deg = std::numbers::pi / 180.0;
 constexpr double ft = metres_per_foot;
-
-gridded_wind constant_field(double u, double w) {
-  gridded_wind g;
-  g.x0 = -3000.0;
-  g.z0 = 0.0;
-  g.dx = 500.0;
-  g.dz = 500.0;
-  g.nx = 13;
-  g.nz = 5;
-  g.u.assign(65, u);
-  g.w.assign(65, w);
-  return g;
-}
-
-// u = a + b z, w = c + d x: exactly bilinear.
-gridded_wind linear_field(double a, double b, double c, double d) {
-  gridded_wind g = constant_field(0, 0);
-  for (int j = 0; j < g.nz; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * g.nx + i;
-      g.u[k] = a + b * (g.z0 + j * g.dz);
-      g.w[k] = c + d * (g.x0 + i * g.dx);
-    }
-  return g;
-}
-
-solve_case cambered_joukowski(double alpha_deg) {
-  solve_case c;
-  c.shape = joukowski{{-0.05, 0.05}, 0.5};
-  c.alpha_deg = alpha_deg;
-  return c;
-}
 
 }  // namespace
 
