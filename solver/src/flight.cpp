@@ -3,6 +3,7 @@
 #include "shearfoil/solver/flight.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -198,6 +199,27 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
     }
     solve_result kept;
     kept.converged = false;
+    // Altitudes are above ground: the square must not reach below it (the
+    // method has no ground plane, and the microburst model is not defined
+    // there).
+    const double bottom = row.altitude + (so.square.center.y - 0.5 * so.square.size) * o.chord;
+    if (std::isfinite(bottom) && bottom < -1e-9 * o.chord) {
+      row.status = solve_status::bad_input;
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "station: the computational square reaches %.4g m below the ground at this altitude "
+                    "(its lower edge is %.4g m below the station); fly higher or use a smaller domain.size",
+                    -bottom, row.altitude - bottom);
+      row.message = text;
+      if (o.keep_results) {
+        kept.status = row.status;
+        kept.message = row.message;
+        t.results.push_back(std::move(kept));
+      }
+      ++done;
+      if (o.progress) o.progress(done, total);
+      continue;
+    }
     try {
       const station_onset onset(model, {row.x, row.altitude}, o.chord, o.airspeed, so);
       row.wind = onset.wind_at_center();

@@ -197,7 +197,10 @@ TEST(RunCase, StationResultCarriesTheStationAndTheField) {
   run_outcome out = run_case(p, control);
   ASSERT_EQ(out.status, solve_status::ok) << out.message;
   expect_valid_result(out.result);
-  EXPECT_EQ(progress, (std::vector<std::pair<int, int>>{{1, 1}}));
+  // Iterations (k, 0) as a single case reports them, then the station done.
+  ASSERT_GE(progress.size(), 2u);
+  EXPECT_EQ(progress.back(), (std::pair<int, int>{1, 1}));
+  for (std::size_t k = 0; k + 1 < progress.size(); ++k) EXPECT_EQ(progress[k], (std::pair<int, int>{int(k) + 1, 0}));
   const json& st = out.result["station"];
   EXPECT_EQ(st["x"], -1000.0);
   EXPECT_EQ(st["altitude"], 250.0);

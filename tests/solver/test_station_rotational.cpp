@@ -271,3 +271,20 @@ TEST(RotationalStation, StationLiftConvergesAsTheGridAndPanelsAreRefined) {
   EXPECT_LT(std::abs(p400 - p200), std::abs(p200 - g41) + 1e-4);
   EXPECT_LT(std::abs(p400 - p200), 3e-3 * p400);
 }
+
+TEST(RotationalStation, ASquareReachingBelowTheGroundIsAFailedRowNotAnAnswer) {
+  // 10 ft chord, 50-chord square: its lower edge is 250 ft below the station.
+  crossing_options o;
+  o.base = cambered_joukowski(0.0);
+  o.base.grid_domain = {50.0, 21, {0.0, 0.0}};
+  o.x = {0.0};
+  o.altitudes = {250 * ft, 200 * ft};
+  o.keep_results = true;
+  const crossing_table t = solve_crossing(default_microburst(), o);
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0].status, solve_status::ok) << t.rows[0].message;  // exactly at the ground
+  EXPECT_EQ(t.rows[1].status, solve_status::bad_input);
+  EXPECT_NE(t.rows[1].message.find("below the ground"), std::string::npos) << t.rows[1].message;
+  EXPECT_EQ(t.results[1].status, solve_status::bad_input);
+  EXPECT_EQ(t.status, solve_status::ok);  // per-row failure
+}

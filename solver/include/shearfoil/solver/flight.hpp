@@ -178,6 +178,9 @@ struct crossing_table {
 // The crossing with the station model of `o` (the rotational model by
 // default), one prepared airfoil for all stations. One failed station does
 // not stop the others.
+// A station whose computational square reaches below the ground (altitude
+// less than the square's lower half, e.g. 250 ft for the seed's 10 ft chord
+// and 50-chord square) is a failed row with status bad_input saying so.
 crossing_table solve_crossing(const wind_model& model, const crossing_options& o);
 // solve_crossing with o.model = uniform_center.
 crossing_table solve_crossing_uniform(const wind_model& model, const crossing_options& o);
