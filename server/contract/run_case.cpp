@@ -270,20 +270,21 @@ run_outcome run_polar(const parsed_case& c, const run_control& control) {
     o.x = {w.station.x};
     o.altitudes = {w.station.altitude};
     o.keep_results = true;
+    o.attitudes_deg = alphas;  // one prepared airfoil and grid for every angle
+    if (control.progress) o.progress = [&control](int done, int all) { control.progress(done, all); };
+    const solver::crossing_table t = solver::solve_crossing(*w.model, o);
     for (int i = 0; i < total; ++i) {
-      o.base.alpha_deg = alphas[static_cast<std::size_t>(i)];
-      solver::crossing_table t = solver::solve_crossing(*w.model, o);
-      solver::solve_result r = t.results.empty() ? solver::solve_result{} : t.results.front();
-      solver::crossing_row row = t.rows.empty() ? solver::crossing_row{} : t.rows.front();
-      if (t.rows.empty() || t.results.empty()) {
+      const auto k = static_cast<std::size_t>(i);
+      solver::solve_result r = k < t.results.size() ? t.results[k] : solver::solve_result{};
+      solver::crossing_row row = k < t.rows.size() ? t.rows[k] : solver::crossing_row{};
+      if (k >= t.rows.size() || k >= t.results.size()) {
         row.status = t.status == solve_status::ok ? solve_status::bad_input : t.status;
         row.message = t.message.empty() ? "not solved" : t.message;
       }
       r.status = row.status;
       r.message = row.message;
       r.converged = row.converged;
-      coefficient_row(o.base.alpha_deg, r, &row);
-      if (control.progress && row.status != solve_status::canceled) control.progress(i + 1, total);
+      coefficient_row(alphas[k], r, &row);
     }
   }
   json table = {{"columns", polar_columns(wind)}, {"units", polar_units(wind)}, {"rows", std::move(rows)}};

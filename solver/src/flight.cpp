@@ -133,16 +133,19 @@ crossing_table solve_crossing_uniform(const wind_model& model, const crossing_op
 
 crossing_table solve_crossing(const wind_model& model, const crossing_options& o) {
   crossing_table t;
-  const int total = static_cast<int>(o.x.size() * o.altitudes.size());
+  const std::vector<double> attitudes = o.attitudes_deg.empty() ? std::vector<double>{o.base.alpha_deg} : o.attitudes_deg;
+  const int total = static_cast<int>(o.x.size() * o.altitudes.size() * attitudes.size());
   t.rows.reserve(static_cast<std::size_t>(total));
   for (std::size_t a = 0; a < o.altitudes.size(); ++a)
-    for (std::size_t i = 0; i < o.x.size(); ++i) {
-      crossing_row r;
-      r.station = static_cast<int>(i);
-      r.x = o.x[i];
-      r.altitude = o.altitudes[a];
-      t.rows.push_back(r);
-    }
+    for (std::size_t i = 0; i < o.x.size(); ++i)
+      for (double attitude : attitudes) {
+        crossing_row r;
+        r.station = static_cast<int>(i);
+        r.x = o.x[i];
+        r.altitude = o.altitudes[a];
+        r.alpha_deg = attitude;
+        t.rows.push_back(r);
+      }
   auto fail_all = [&](solve_status st, const std::string& msg) {
     t.status = st;
     t.message = msg;
@@ -202,6 +205,10 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
     // Altitudes are above ground: the square must not reach below it (the
     // method has no ground plane, and the microburst model is not defined
     // there).
+    station_options so_row = so;
+    so_row.alpha_deg = row.alpha_deg;
+    solve_case base = o.base;
+    base.alpha_deg = row.alpha_deg;
     const double bottom = row.altitude + (so.square.center.y - 0.5 * so.square.size) * o.chord;
     if (std::isfinite(bottom) && bottom < -1e-9 * o.chord) {
       row.status = solve_status::bad_input;
@@ -221,21 +228,21 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
       continue;
     }
     try {
-      const station_onset onset(model, {row.x, row.altitude}, o.chord, o.airspeed, so);
+      const station_onset onset(model, {row.x, row.altitude}, o.chord, o.airspeed, so_row);
       row.wind = onset.wind_at_center();
       const vec2 vc = onset.center_velocity();
       row.local_speed = std::hypot(vc.x, vc.y);
       double theta_deg = std::atan2(vc.y, vc.x) / deg;
       solve_case c;
       if (o.model == station_model::rotational) {
-        c = o.base;
+        c = base;
         c.onset = uniform_flow{1.0};  // replaced by the station's onset below
         c.vertical_draft.reset();
         c.cp_reference.stagnation_streamline = false;
         c.cp_reference.speed = 1.0;  // V_air: the solve gives the primed coefficients
       } else {
-        c = o.model == station_model::linear_center ? linear_center_case(o.base, onset, theta_deg)
-                                                    : uniform_center_case(o.base, onset, theta_deg);
+        c = o.model == station_model::linear_center ? linear_center_case(base, onset, theta_deg)
+                                                    : uniform_center_case(base, onset, theta_deg);
       }
       row.flow_angle_deg = theta_deg;
       if (std::string e = validate(c); !e.empty()) {

@@ -288,3 +288,37 @@ TEST(RotationalStation, ASquareReachingBelowTheGroundIsAFailedRowNotAnAnswer) {
   EXPECT_EQ(t.results[1].status, solve_status::bad_input);
   EXPECT_EQ(t.status, solve_status::ok);  // per-row failure
 }
+
+TEST(RotationalStation, AStationPolarEqualsOneCrossingPerAttitude) {
+  crossing_options o;
+  o.base = cambered_joukowski(0.0);
+  o.base.grid_domain = {50.0, 21, {0.0, 0.0}};
+  o.x = {-500.0, 400.0};
+  o.altitudes = {300.0};
+  o.attitudes_deg = {-2.0, 3.0, 7.5};
+  int calls = 0;
+  o.progress = [&](int done, int total) {
+    EXPECT_EQ(done, ++calls);
+    EXPECT_EQ(total, 6);
+  };
+  const crossing_table polar = solve_crossing(default_microburst(), o);
+  ASSERT_EQ(polar.rows.size(), 6u);
+  for (std::size_t i = 0; i < o.x.size(); ++i)
+    for (std::size_t a = 0; a < o.attitudes_deg.size(); ++a) {
+      crossing_options one = o;
+      one.attitudes_deg.clear();
+      one.progress = nullptr;
+      one.base.alpha_deg = o.attitudes_deg[a];
+      one.x = {o.x[i]};
+      const crossing_row& single = solve_crossing(default_microburst(), one).rows.at(0);
+      const crossing_row& row = polar.rows[i * 3 + a];
+      ASSERT_EQ(row.status, solve_status::ok) << row.message;
+      EXPECT_EQ(row.alpha_deg, o.attitudes_deg[a]);
+      EXPECT_EQ(row.x, o.x[i]);
+      EXPECT_EQ(row.cl_prime, single.cl_prime);
+      EXPECT_EQ(row.cm_le_prime, single.cm_le_prime);
+    }
+  // Lift rises with the attitude at each station.
+  EXPECT_LT(polar.rows[0].cl_prime, polar.rows[1].cl_prime);
+  EXPECT_LT(polar.rows[1].cl_prime, polar.rows[2].cl_prime);
+}

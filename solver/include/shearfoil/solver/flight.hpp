@@ -142,6 +142,10 @@ struct crossing_options {
   bool keep_results = false;
   std::vector<double> x;          // m, stations along the path
   std::vector<double> altitudes;  // m, one pass per altitude
+  // When not empty, every station is solved at each of these attitudes (an
+  // alpha polar per station, one prepared airfoil and grid for all) instead
+  // of at base.alpha_deg; rows are then altitude-major, station, attitude.
+  std::vector<double> attitudes_deg;
   // Called after each station with (stations done, total).
   std::function<void(int, int)> progress;
   // Passed to each station's solve: called after each rotational iteration
@@ -154,6 +158,7 @@ struct crossing_options {
 struct crossing_row {
   int station = 0;        // index along the path (into crossing_options::x)
   double x = 0.0, altitude = 0.0;  // m
+  double alpha_deg = 0.0;  // the attitude the row was solved at
   earth_wind wind;        // m/s at the square's centre
   double local_speed = 0.0;      // q = |V_rel| / V_air at the centre
   double flow_angle_deg = 0.0;   // theta, added to the attitude
@@ -165,7 +170,8 @@ struct crossing_row {
 };
 
 struct crossing_table {
-  std::vector<crossing_row> rows;  // altitude-major: all x for altitudes[0], ...
+  std::vector<crossing_row> rows;  // altitude-major: all x for altitudes[0], ... (then
+                                   // attitude, with crossing_options::attitudes_deg)
   solve_status status = solve_status::ok;  // bad_input/bad_geometry/singular for the whole sweep,
                                            // canceled when stopped; ok otherwise (per-row
                                            // failures are in the rows)
