@@ -880,7 +880,7 @@
     }
     figure.hidden = false;
     if (made.error) { clear_svg(svg, `Not drawn: ${made.error}`); $('#wind-plot-source').textContent = ''; return; }
-    const spec = { model: made.model, units };
+    const spec = { model: made.model, units, direction: onset.direction === '-x' ? -1 : 1 };
     const sweep = doc.sweep;
     if (sweep && sweep.type === 'flight') {
       const xs = sweep_stations(sweep.x);

@@ -224,6 +224,8 @@ window.shearfoil_fields = (() => {
       for (const x of p.xs) path_group.append(svg_element('circle', { cx: sx(x), cy: sy(p.altitude), r: 2.4, class: `station-dot ${cls}` }));
       path_group.append(svg_element('text', { x: sx(x_from) + 4, y: sy(p.altitude) - 5, class: 'path-label' },
         `${P.short_number(p.altitude)} ${spec.units.length}`));
+      // The flying direction: an arrowhead at the end the airfoil flies to.
+      path_group.append(direction_head(spec.direction === -1 ? sx(x_from) : sx(x_to), sy(p.altitude), spec.direction, cls));
     });
     if (station) {
       if (station.square > 0) {
@@ -235,6 +237,7 @@ window.shearfoil_fields = (() => {
         }));
       }
       path_group.append(svg_element('circle', { cx: sx(station.x), cy: sy(station.altitude), r: 3.5, class: 'station-dot station' }));
+      path_group.append(direction_head(sx(station.x) + (spec.direction === -1 ? -14 : 14), sy(station.altitude), spec.direction, 'station'));
     }
     svg.append(path_group);
 
@@ -251,6 +254,18 @@ window.shearfoil_fields = (() => {
     }
     svg.dataset.limit = String(scale);
     return { limit: scale, arrows: arrows.childElementCount, paths: paths.length };
+  }
+
+  // A filled arrowhead at (x, y) pointing along +x (direction 1) or -x (-1),
+  // with a title for assistive technology.
+  function direction_head(x, y, direction, cls) {
+    const d = direction === -1 ? -1 : 1;
+    const head = svg_element('path', {
+      d: `M${x + 7 * d},${y} L${x - 3 * d},${y - 5} L${x - 3 * d},${y + 5} Z`,
+      class: `flight-direction ${cls}`,
+    });
+    head.append(svg_element('title', {}, d === 1 ? 'flying toward +x' : 'flying toward -x'));
+    return head;
   }
 
   // An arrow from (x, y) by (dx, dy) pixels as path data; '' when too short.

@@ -383,8 +383,11 @@ test('a microburst flight sweep from the form draws the wind field, Cl\' and Cm\
       `wind at x ${row[ix]} ft, z ${row[iz]} ft: page (${browser_winds[k]}), server (${row[iu]}, ${row[iw]})`);
   });
 
-  // The wind map of the result shows both paths.
+  // The wind map of the result shows both paths, each with its flying
+  // direction (+x, the default) at its downstream end.
   assert.equal(await page.locator('#wind-plot line.flight-path').count(), 2);
+  const heads = await page.$$eval('#wind-plot path.flight-direction', (els) => els.map((e) => e.textContent));
+  assert.deepEqual(heads, ['flying toward +x', 'flying toward +x']);
 
   // The CSV and SVG links are the API's.
   const csv_href = await page.getAttribute('#table-csv', 'href');
