@@ -17,34 +17,6 @@ namespace {
 
 using namespace testing;
 
-void expect_problem(const httplib::Result& r, int status, const std::string& what = {}) {
-  ASSERT_TRUE(r) << "no response (" << what << ")";
-  EXPECT_EQ(r->status, status) << what << ": " << r->body;
-  EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << what;
-  auto j = json::parse(r->body, nullptr, false);
-  ASSERT_TRUE(j.is_object()) << r->body;
-  EXPECT_TRUE(j["type"].is_string()) << r->body;
-  EXPECT_TRUE(j["title"].is_string()) << r->body;
-  EXPECT_EQ(j["status"], status) << r->body;
-  EXPECT_TRUE(j["detail"].is_string()) << r->body;
-}
-
-std::vector<std::string> error_pointers(const httplib::Result& r) {
-  std::vector<std::string> out;
-  auto j = json::parse(r->body, nullptr, false);
-  if (j.is_object() && j.contains("errors"))
-    for (auto& e : j["errors"]) out.push_back(e.value("pointer", "?"));
-  return out;
-}
-
-std::string submit(httplib::Client& c, const json& body) {
-  auto r = post_json(c, "/v1/jobs", body);
-  EXPECT_TRUE(r);
-  if (!r) return {};
-  EXPECT_EQ(r->status, 202) << r->body;
-  return body_json(r).value("id", "");
-}
-
 // `shearfoil solve` on the same case, as parsed JSON.
 json solve_cli(const json& c, const temp_dir& dir) {
   const std::string path = dir.file("case.json");

@@ -148,6 +148,38 @@ inline httplib::Result post_json(httplib::Client& c, const std::string& path, co
 
 inline json body_json(const httplib::Result& r) { return json::parse(r->body, nullptr, false); }
 
+// An application/problem+json response with the given status and the members
+// every problem has.
+inline void expect_problem(const httplib::Result& r, int status, const std::string& what = {}) {
+  ASSERT_TRUE(r) << "no response (" << what << ")";
+  EXPECT_EQ(r->status, status) << what << ": " << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << what;
+  auto j = json::parse(r->body, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r->body;
+  EXPECT_TRUE(j["type"].is_string()) << r->body;
+  EXPECT_TRUE(j["title"].is_string()) << r->body;
+  EXPECT_EQ(j["status"], status) << r->body;
+  EXPECT_TRUE(j["detail"].is_string()) << r->body;
+}
+
+// The JSON pointers of a problem's `errors`.
+inline std::vector<std::string> error_pointers(const httplib::Result& r) {
+  std::vector<std::string> out;
+  auto j = json::parse(r->body, nullptr, false);
+  if (j.is_object() && j.contains("errors"))
+    for (auto& e : j["errors"]) out.push_back(e.value("pointer", "?"));
+  return out;
+}
+
+// POST /v1/jobs, expecting 202; the job's id ("" on failure).
+inline std::string submit(httplib::Client& c, const json& body) {
+  auto r = post_json(c, "/v1/jobs", body);
+  EXPECT_TRUE(r);
+  if (!r) return {};
+  EXPECT_EQ(r->status, 202) << r->body;
+  return body_json(r).value("id", "");
+}
+
 // Polls GET /v1/jobs/{id} until the job is terminal or `timeout` passes.
 inline json wait_terminal(httplib::Client& c, const std::string& id,
                           std::chrono::milliseconds timeout = std::chrono::seconds(60)) {

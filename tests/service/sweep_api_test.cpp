@@ -22,34 +22,6 @@ namespace {
 using namespace testing;
 using clock_type = std::chrono::steady_clock;
 
-void expect_problem(const httplib::Result& r, int status, const std::string& what = {}) {
-  ASSERT_TRUE(r) << "no response (" << what << ")";
-  EXPECT_EQ(r->status, status) << what << ": " << r->body;
-  EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << what;
-  auto j = json::parse(r->body, nullptr, false);
-  ASSERT_TRUE(j.is_object()) << r->body;
-  EXPECT_TRUE(j["type"].is_string()) << r->body;
-  EXPECT_TRUE(j["title"].is_string()) << r->body;
-  EXPECT_EQ(j["status"], status) << r->body;
-  EXPECT_TRUE(j["detail"].is_string()) << r->body;
-}
-
-std::vector<std::string> error_pointers(const httplib::Result& r) {
-  std::vector<std::string> out;
-  auto j = json::parse(r->body, nullptr, false);
-  if (j.is_object() && j.contains("errors"))
-    for (auto& e : j["errors"]) out.push_back(e.value("pointer", "?"));
-  return out;
-}
-
-std::string submit(httplib::Client& c, const json& body) {
-  auto r = post_json(c, "/v1/jobs", body);
-  EXPECT_TRUE(r);
-  if (!r) return {};
-  EXPECT_EQ(r->status, 202) << r->body;
-  return body_json(r).value("id", "");
-}
-
 // A smooth made-up corridor in ft and kt: an outflow that reverses across
 // x = 0 and a downdraft around it, 41 x 9 nodes over x -4000..4000 ft,
 // z 0..2000 ft.
