@@ -85,30 +85,7 @@ std::string to_pointer(const tokens& path) {
   return out;
 }
 
-// A user-supplied string made safe for a one-line message: control characters
-// escaped, cut to `limit` bytes at a UTF-8 boundary.
-std::string printable(std::string_view s, std::size_t limit = 60) {
-  bool cut = false;
-  if (s.size() > limit) {
-    std::size_t n = limit;
-    while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
-    s = s.substr(0, n);
-    cut = true;
-  }
-  std::string out;
-  for (char c : s) {
-    auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  if (cut) out += "…";
-  return out;
-}
+using detail::printable;  // (windfield.cpp)
 
 std::string single_quoted(std::string_view s) { return "'" + printable(s) + "'"; }
 

@@ -35,22 +35,6 @@ std::string num(double v) {
   return r.ec == std::errc() ? std::string(buf, r.ptr) : std::string("?");
 }
 
-// A user string made safe for a one-line message (control bytes escaped, cut).
-std::string shown(std::string_view s, std::size_t limit = 40) {
-  std::string out;
-  for (char c : s.substr(0, limit)) {
-    auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  if (s.size() > limit) out += "...";
-  return out;
-}
 
 
 // A JSON number that is not a boolean (nlohmann keeps them apart already) and finite.
@@ -78,6 +62,31 @@ const char* speed_names = "m/s, ft/s or kt";
 }  // namespace
 
 namespace detail {
+
+// A user-supplied string made safe for a one-line message: control characters
+// escaped, cut to `limit` bytes at a UTF-8 boundary.
+std::string printable(std::string_view s, std::size_t limit) {
+  bool cut = false;
+  if (s.size() > limit) {
+    std::size_t n = limit;
+    while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+    s = s.substr(0, n);
+    cut = true;
+  }
+  std::string out;
+  for (char c : s) {
+    auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  if (cut) out += "…";
+  return out;
+}
 
 std::string escape_token(std::string_view t) {
   std::string out;
@@ -242,7 +251,7 @@ parsed_windfield parse_windfield(const json& body) {
     if (std::any_of(std::begin(known), std::end(known), is) ||
         std::any_of(std::begin(metadata), std::end(metadata), is))
       continue;
-    r.errors.push_back({"/" + detail::escape_token(it.key()), "unknown property '" + shown(it.key()) + "'"});
+    r.errors.push_back({"/" + detail::escape_token(it.key()), "unknown property '" + detail::printable(it.key()) + "'"});
   }
   std::string name;
   if (auto it = body.find("name"); it != body.end()) {
@@ -259,7 +268,7 @@ parsed_windfield parse_windfield(const json& body) {
     } else {
       for (auto u = it->begin(); u != it->end(); ++u)
         if (u.key() != "length" && u.key() != "speed")
-          r.errors.push_back({"/units/" + detail::escape_token(u.key()), "unknown property '" + shown(u.key()) + "'"});
+          r.errors.push_back({"/units/" + detail::escape_token(u.key()), "unknown property '" + detail::printable(u.key()) + "'"});
       solver::length_unit lu;
       solver::speed_unit su;
       if (auto l = it->find("length"); l != it->end()) {
@@ -389,10 +398,10 @@ parsed_windfield windfield_from_csv(std::string_view text, const std::string& le
   solver::speed_unit su;
   if (!detail::length_unit_of(length_name, lu))
     r.errors.push_back({"/units/length", std::string("must be one of ") + length_names + " (found '" +
-                                             shown(length_name) + "')"});
+                                             detail::printable(length_name) + "')"});
   if (!detail::speed_unit_of(speed_name, su))
     r.errors.push_back({"/units/speed", std::string("must be one of ") + speed_names + " (found '" +
-                                            shown(speed_name) + "')"});
+                                            detail::printable(speed_name) + "')"});
   check_name(name, "/name", r.errors);
   if (!r.errors.empty()) return r;
 
@@ -430,8 +439,8 @@ parsed_windfield windfield_from_csv(std::string_view text, const std::string& le
           double ignored;
           if (parse_double(fields[i], ignored))
             return fail_line(number, "expected a header naming the columns x, z, u, w (in any order), found \"" +
-                                         shown(line) + "\"");
-          return fail_line(number, "unknown column '" + shown(fields[i]) + "' (the columns are x, z, u, w)");
+                                         detail::printable(line) + "\"");
+          return fail_line(number, "unknown column '" + detail::printable(fields[i]) + "' (the columns are x, z, u, w)");
         }
         const auto k = static_cast<std::size_t>(it - std::begin(names));
         if (column[k] >= 0) return fail_line(number, std::string("column '") + names[k] + "' appears twice");
@@ -452,7 +461,7 @@ parsed_windfield windfield_from_csv(std::string_view text, const std::string& le
     double v[4];
     for (int k = 0; k < 4; ++k) {
       const std::string_view f = fields[static_cast<std::size_t>(column[k])];
-      if (!parse_double(f, v[k])) return fail_line(number, std::string(names[k]) + ": expected a number, found \"" + shown(f) + "\"");
+      if (!parse_double(f, v[k])) return fail_line(number, std::string(names[k]) + ": expected a number, found \"" + detail::printable(f) + "\"");
       if (!std::isfinite(v[k])) return fail_line(number, std::string(names[k]) + " is not a finite number");
       const double limit = k < 2 ? detail::max_field_position : detail::max_field_wind;
       if (std::abs(v[k]) > limit)

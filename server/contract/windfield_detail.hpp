@@ -1,4 +1,5 @@
-// Internal to the contract layer: the wind-field checks shared by the
+// Internal to the contract layer: message and pointer text helpers, and the
+// wind-field checks shared by the
 // wind-field documents (windfield.cpp) and the inline grid of a case's
 // wind_field onset (case_json.cpp). Not for the service: use
 // parse_windfield / windfield_from_csv from case_json.hpp.
@@ -18,6 +19,10 @@ inline constexpr int max_field_side = 100000;        // solver::gridded_wind::va
 inline constexpr double max_field_position = 1e7;    // |x0|, |z0|, dx, dz, in the field's unit
 inline constexpr double max_field_extent = 1e8;      // |x0 + (nx - 1) dx|, ...
 inline constexpr double max_field_wind = 1e4;        // |u|, |w|, in the field's unit
+
+// A user-supplied string made safe for a one-line message: control characters
+// escaped, cut to `limit` bytes at a UTF-8 boundary (then "…" appended).
+std::string printable(std::string_view s, std::size_t limit = 60);
 
 // RFC 6901 escaping of one JSON-pointer reference token ("~" -> "~0", "/" -> "~1").
 std::string escape_token(std::string_view t);

@@ -1,6 +1,9 @@
 // Valid case documents shared by the contract tests: one for every airfoil,
-// onset and draft form of schema/case.schema.json.
+// onset and draft form of schema/case.schema.json; and the error assertions.
 #pragma once
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,6 +14,21 @@
 namespace shearfoil::contract_test {
 
 using json = nlohmann::json;
+
+// The errors on one line, for failure messages.
+inline std::string describe(const std::vector<server::field_error>& errors) {
+  std::string out;
+  for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
+  return out;
+}
+
+// Exactly one error, at `pointer`, whose message contains `rule`.
+inline void expect_one_error(const std::vector<server::field_error>& errors, const std::string& pointer,
+                             const std::string& rule) {
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_EQ(errors[0].pointer, pointer) << describe(errors);
+  EXPECT_THAT(errors[0].message, ::testing::HasSubstr(rule)) << describe(errors);
+}
 
 inline json minimal_case() {
   return json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"}})");

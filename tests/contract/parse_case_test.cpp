@@ -25,19 +25,6 @@ std::vector<field_error> errors_with(const json& patch, json doc = minimal_case(
   return parse_case(doc).errors;
 }
 
-std::string describe(const std::vector<field_error>& errors) {
-  std::string out;
-  for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
-  return out;
-}
-
-// Exactly one error, at `pointer`, whose message contains `rule`.
-void expect_one_error(const std::vector<field_error>& errors, const std::string& pointer, const std::string& rule) {
-  ASSERT_EQ(errors.size(), 1u) << describe(errors);
-  EXPECT_EQ(errors[0].pointer, pointer) << describe(errors);
-  EXPECT_THAT(errors[0].message, HasSubstr(rule)) << describe(errors);
-}
-
 TEST(ParseCase, AcceptsEveryValidForm) {
   for (const auto& doc : valid_cases()) {
     auto p = parse_case(doc);

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "contract/case_json.hpp"
+#include "contract/cases.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
@@ -20,18 +21,6 @@ using ::testing::HasSubstr;
 
 constexpr double ft = 0.3048;
 constexpr double kt = 1852.0 / 3600.0;
-
-std::string describe(const std::vector<field_error>& errors) {
-  std::string out;
-  for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
-  return out;
-}
-
-void expect_one_error(const std::vector<field_error>& errors, const std::string& pointer, const std::string& rule) {
-  ASSERT_EQ(errors.size(), 1u) << describe(errors);
-  EXPECT_EQ(errors[0].pointer, pointer) << describe(errors);
-  EXPECT_THAT(errors[0].message, HasSubstr(rule)) << describe(errors);
-}
 
 json wind_case() {
   return json::parse(R"({"airfoil": {"type": "joukowski"}, "onset": {"type": "wind_field"}})");

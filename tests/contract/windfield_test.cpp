@@ -9,6 +9,7 @@
 #include <string>
 
 #include "contract/case_json.hpp"
+#include "contract/cases.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
@@ -18,18 +19,6 @@ using server::field_error;
 using server::parse_windfield;
 using server::windfield_from_csv;
 using ::testing::HasSubstr;
-
-std::string describe(const std::vector<field_error>& errors) {
-  std::string out;
-  for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
-  return out;
-}
-
-void expect_one_error(const std::vector<field_error>& errors, const std::string& pointer, const std::string& rule) {
-  ASSERT_EQ(errors.size(), 1u) << describe(errors);
-  EXPECT_EQ(errors[0].pointer, pointer) << describe(errors);
-  EXPECT_THAT(errors[0].message, HasSubstr(rule)) << describe(errors);
-}
 
 // A 3 x 2 grid with u = 10 x + z, w = -z (x fastest).
 json small_document() {
