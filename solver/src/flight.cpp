@@ -63,10 +63,7 @@ vec2 station_onset::velocity(vec2 p) const {
 }
 
 double station_onset::vorticity(vec2 p) const {
-  constexpr double h = 1e-4;
-  const double dvdx = (velocity({p.x + h, p.y}).y - velocity({p.x - h, p.y}).y) / (2 * h);
-  const double dudy = (velocity({p.x, p.y + h}).x - velocity({p.x, p.y - h}).x) / (2 * h);
-  return dvdx - dudy;
+  return vorticity_by_differences([this](vec2 q) { return velocity(q); }, p);
 }
 
 vec2 station_onset::center_velocity() const { return path_velocity(center_q_); }

@@ -9,7 +9,7 @@
 namespace shearfoil::solver {
 
 onset_field::onset_field(const headwind& h, const std::optional<draft>& d, double alpha_rad, double domain_size)
-    : head_(h), draft_(d), alpha_(alpha_rad), ca_(std::cos(alpha_rad)), sa_(std::sin(alpha_rad)), size_(domain_size) {}
+    : head_(h), draft_(d), ca_(std::cos(alpha_rad)), sa_(std::sin(alpha_rad)), size_(domain_size) {}
 
 double onset_field::headwind_speed(double n) const {
   if (const auto* u = std::get_if<uniform_flow>(&head_)) return u->speed;
@@ -121,17 +121,6 @@ bool onset_field::constant_vorticity() const {
   return true;
 }
 
-bool onset_field::uniform() const {
-  bool head_uniform = std::holds_alternative<uniform_flow>(head_) ||
-                      (std::holds_alternative<linear_shear>(head_) && std::get<linear_shear>(head_).shear == 0.0) ||
-                      (std::holds_alternative<gaussian_jet>(head_) && std::get<gaussian_jet>(head_).amplitude == 0.0);
-  if (!head_uniform) return false;
-  if (!draft_) return true;
-  return draft_->shape == draft_shape::uniform || draft_->speed == 0.0 ||
-         (draft_->shape == draft_shape::linear && draft_->shear == 0.0) ||
-         (draft_->shape == draft_shape::gaussian && draft_->amplitude == 0.0);
-}
-
 double onset_field::speed_scale() const {
   return std::visit([](const auto& h) { return h.speed; }, head_);
 }
@@ -212,13 +201,6 @@ double sampled_onset::lattice_psi(double x, double y) const {
 }
 
 double sampled_onset::stream_function(vec2 p) const { return lattice_psi(p.x, p.y) - psi_le_; }
-
-double sampled_onset::vorticity(vec2 p) const {
-  constexpr double d = 1e-4;
-  const double dvdx = (v_({p.x + d, p.y}).y - v_({p.x - d, p.y}).y) / (2 * d);
-  const double dudy = (v_({p.x, p.y + d}).x - v_({p.x, p.y - d}).x) / (2 * d);
-  return dvdx - dudy;
-}
 
 // ---------------------------------------------------------------- inflow
 

@@ -44,14 +44,8 @@ class onset_field final : public onset_model {
   double stream_function(vec2 p) const override;  // closed form
   // True for uniform and linear headwinds with uniform and linear drafts.
   bool constant_vorticity() const override;
-  // True for a uniform headwind with no draft (or a uniform draft): the onset
-  // speed is the same everywhere.
-  bool uniform() const;
   // The headwind's reference speed.
   double speed_scale() const override;
-  double alpha() const { return alpha_; }
-  bool has_draft() const { return draft_.has_value(); }
-  bool draft_down() const { return draft_ && draft_->downward; }
 
  private:
   double headwind_speed(double n) const;
@@ -63,8 +57,17 @@ class onset_field final : public onset_model {
 
   headwind head_;
   std::optional<draft> draft_;
-  double alpha_, ca_, sa_, size_;
+  double ca_, sa_, size_;
 };
+
+// zeta = dv/dx - du/dy of a velocity function at p by central differences of
+// step h (for onsets known only by their velocity).
+template <class Velocity>
+double vorticity_by_differences(const Velocity& v, vec2 p, double h = 1e-4) {
+  const double dvdx = (v(vec2{p.x + h, p.y}).y - v(vec2{p.x - h, p.y}).y) / (2 * h);
+  const double dudy = (v(vec2{p.x, p.y + h}).x - v(vec2{p.x, p.y - h}).x) / (2 * h);
+  return dvdx - dudy;
+}
 
 // An onset given only by its velocity over the square `square` (a station in
 // a measured or modelled wind field). The velocity is evaluated directly
@@ -88,8 +91,8 @@ class sampled_onset final : public onset_model {
   sampled_onset(std::function<vec2(vec2)> velocity, const domain& square, int refine = 2);
 
   vec2 velocity(vec2 p) const override { return v_(p); }
-  // Central differences of the velocity (step 1e-4 chord).
-  double vorticity(vec2 p) const override;
+  // vorticity_by_differences of the velocity (step 1e-4 chord).
+  double vorticity(vec2 p) const override { return vorticity_by_differences(v_, p); }
   double stream_function(vec2 p) const override;
   bool constant_vorticity() const override { return false; }
   // |V0| at the leading edge (1 if that is zero).
