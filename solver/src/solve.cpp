@@ -336,8 +336,10 @@ std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<dou
   solve_status st;
   std::string msg;
   prepared_airfoil pa = prepare(c, st, msg);
-  if (st == solve_status::ok && (c.want_field || !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity()))
-    prepare_grid(pa, c.grid_domain, c.want_field);
+  // Rotational onsets (and field output) reuse one prepared grid across angles.
+  const bool needs_grid =
+      c.want_field || !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity();
+  if (st == solve_status::ok && needs_grid) prepare_grid(pa, c.grid_domain, c.want_field);
   for (double a : alphas_deg) {
     if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
       solve_result r;
