@@ -121,6 +121,12 @@ bool onset_field::constant_vorticity() const {
   return true;
 }
 
+double onset_field::vorticity_band() const {
+  if (const auto* g = std::get_if<gaussian_jet>(&head_)) return g->amplitude == 0.0 ? 0.0 : 6.5 * g->width;  // e^{-42} < 1e-18
+  if (const auto* l = std::get_if<linear_shear>(&head_)) return l->shear == 0.0 ? 0.0 : HUGE_VAL;
+  return 0.0;
+}
+
 double onset_field::speed_scale() const {
   return std::visit([](const auto& h) { return h.speed; }, head_);
 }

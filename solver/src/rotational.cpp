@@ -31,6 +31,35 @@ double Fp(double X, double Y) {
   return 0.5 * h;
 }
 
+// The height Y with psi_up(Y) = target, psi_up increasing (U_up > 0):
+// Newton's method from `guess`, safeguarded by a bracket that is widened from
+// the guess until it holds the root (bisection whenever a step leaves it).
+double upstream_height(const onset_model& o, double target, double guess) {
+  const double f0 = o.upstream_stream(guess) - target;
+  if (f0 == 0.0) return guess;
+  double step = std::abs(f0) / o.upstream_speed(guess) + 1e-12;
+  double lo = guess, hi = guess;
+  for (int k = 0; k < 200; ++k, step *= 2.0) {
+    const double y = f0 > 0.0 ? guess - step : guess + step;
+    if ((o.upstream_stream(y) - target > 0.0) != (f0 > 0.0)) {
+      lo = std::min(guess, y);
+      hi = std::max(guess, y);
+      break;
+    }
+  }
+  double y = guess;
+  for (int it = 0; it < 100; ++it) {
+    const double f = o.upstream_stream(y) - target;
+    if (f == 0.0) return y;
+    (f > 0.0 ? hi : lo) = y;
+    double next = y - f / o.upstream_speed(y);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - y) <= 1e-14 * (1.0 + std::abs(y)) || hi - lo <= 1e-14 * (1.0 + std::abs(y))) return next;
+    y = next;
+  }
+  return y;
+}
+
 // Cubic Lagrange interpolation through f[k-1..k+2] at fraction t of [k, k+1],
 // falling back to fewer points at the ends.
 double cubic_at(const std::vector<double>& f, std::size_t k, double t) {
@@ -117,6 +146,21 @@ void grid_convolver::apply(const std::vector<double>& f, int k, std::vector<doub
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(j) * n + i] = a[j * m + i].real();
 }
+
+namespace {
+// Velocity and stream function at p of the rectangle [x1, x2] x [y1, y2] of
+// unit vorticity (the cell formulas below with unequal sides).
+vec2 rect_velocity(vec2 p, double x1, double x2, double y1, double y2) {
+  const double xa = p.x - x2, xb = p.x - x1, ya = p.y - y2, yb = p.y - y1;
+  const double iu = Fu(xb, yb) - Fu(xa, yb) - Fu(xb, ya) + Fu(xa, ya);
+  const double iv = Fv(xb, yb) - Fv(xa, yb) - Fv(xb, ya) + Fv(xa, ya);
+  return {-iu / two_pi, iv / two_pi};
+}
+double rect_stream(vec2 p, double x1, double x2, double y1, double y2) {
+  const double xa = p.x - x2, xb = p.x - x1, ya = p.y - y2, yb = p.y - y1;
+  return -(Fp(xb, yb) - Fp(xa, yb) - Fp(xb, ya) + Fp(xa, ya)) / two_pi;
+}
+}  // namespace
 
 vec2 cell_velocity_exact(vec2 p, vec2 c, double h) {
   // u = -(1/2pi) int int (y - y')/r^2, v = (1/2pi) int int (x - x')/r^2 over the cell.
@@ -208,6 +252,108 @@ void vorticity_grid::set_onset() {
       const double dudy = fourth_order_derivative(&u0_[index(i, 0)], n, n, j, h_);
       zeta0_[index(i, j)] = dvdx - dudy;
     }
+}
+
+// Continuation strips: row j's strip starts half a cell beyond the edge
+// node (i_e, j) and runs `reach` chords along the wind, upstream from the left
+// edge and downstream from the right one; it is h wide across the wind.
+// Velocity and stream function at p of such a strip with unit vorticity, in
+// the wind frame (e_s = (c, s)), rotated back to airfoil axes.
+vec2 vorticity_grid::strip_velocity(int side, int j, vec2 p) const {
+  const vec2 e = nodes_[index(side == 0 ? 0 : n_ - 1, j)];
+  const double dx = p.x - e.x, dy = p.y - e.y;
+  const double ps = dx * ca_ + dy * sa_, pn = -dx * sa_ + dy * ca_;
+  const double s1 = side == 0 ? -0.5 * h_ - reach_ : 0.5 * h_, s2 = s1 + reach_;
+  const vec2 w = rect_velocity({ps, pn}, s1, s2, -0.5 * h_, 0.5 * h_);
+  return {w.x * ca_ - w.y * sa_, w.x * sa_ + w.y * ca_};
+}
+double vorticity_grid::strip_stream(int side, int j, vec2 p) const {
+  const vec2 e = nodes_[index(side == 0 ? 0 : n_ - 1, j)];
+  const double dx = p.x - e.x, dy = p.y - e.y;
+  const double ps = dx * ca_ + dy * sa_, pn = -dx * sa_ + dy * ca_;
+  const double s1 = side == 0 ? -0.5 * h_ - reach_ : 0.5 * h_, s2 = s1 + reach_;
+  return rect_stream({ps, pn}, s1, s2, -0.5 * h_, 0.5 * h_);
+}
+
+void vorticity_grid::set_continuation(double reach) {
+  reach_ = reach;
+  // The wind direction from the onset's wind frame: n(0, 1) = cos a, n(1, 0) = -sin a.
+  ca_ = onset_->wind_height({0.0, 1.0});
+  sa_ = -onset_->wind_height({1.0, 0.0});
+  const int n = n_, m = 2 * n - 1;
+  if (reach_ <= 0.0) return;
+  for (int side = 0; side < 2; ++side) {
+    cont_psi_[side].assign(static_cast<std::size_t>(n) * m, 0.0);
+    // Translation invariance along the edge: node (i, j) and the strip of row
+    // j - dj are node (i, dj) and the strip of row 0.
+    for (int i = 0; i < n; ++i)
+      for (int dj = -(n - 1); dj <= n - 1; ++dj)
+        cont_psi_[side][static_cast<std::size_t>(i) * m + (dj + n - 1)] =
+            strip_stream(side, 0, {x0_ + i * h_, y0_ + dj * h_});
+  }
+}
+
+std::vector<double> vorticity_grid::edge_profile(const std::vector<double>& zp, int side) const {
+  // The displacement part of the edge column, z_j ~ delta omega_up'(n_j) by
+  // least squares: a uniformly displaced jet, with no net vorticity and no
+  // first moment across the wind (what the far field of a jet is, up to the
+  // slow logarithmic change of delta).
+  const int n = n_;
+  std::vector<double> w(n), out(n, 0.0);
+  double a = 0.0, b = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const int k = index(side == 0 ? 0 : n - 1, j);
+    const double nj = onset_->wind_height(nodes_[k]), e = 1e-4 * h_;
+    w[j] = (onset_->upstream_vorticity(nj + e) - onset_->upstream_vorticity(nj - e)) / (2.0 * e);
+    a += w[j] * zp[k];
+    b += w[j] * w[j];
+  }
+  if (b > 0.0)
+    for (int j = 0; j < n; ++j) out[j] = a / b * w[j];
+  return out;
+}
+
+vec2 vorticity_grid::continuation_velocity(const std::vector<double>& zp, vec2 p) const {
+  vec2 out{0.0, 0.0};
+  if (reach_ <= 0.0) return out;
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<double> ep = edge_profile(zp, side);
+    for (int j = 0; j < n_; ++j) {
+      if (ep[j] == 0.0) continue;
+      const vec2 w = strip_velocity(side, j, p);
+      out.x += ep[j] * w.x;
+      out.y += ep[j] * w.y;
+    }
+  }
+  return out;
+}
+
+double vorticity_grid::continuation_stream(const std::vector<double>& zp, vec2 p) const {
+  double out = 0.0;
+  if (reach_ <= 0.0) return out;
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<double> ep = edge_profile(zp, side);
+    for (int j = 0; j < n_; ++j)
+      if (ep[j] != 0.0) out += ep[j] * strip_stream(side, j, p);
+  }
+  return out;
+}
+
+void vorticity_grid::add_continuation_stream_at_nodes(const std::vector<double>& zp, std::vector<double>& psi) const {
+  if (reach_ <= 0.0) return;
+  const int n = n_, m = 2 * n - 1;
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<double> z = edge_profile(zp, side);
+    if (std::all_of(z.begin(), z.end(), [](double x) { return x == 0.0; })) continue;
+    const std::vector<double>& K = cont_psi_[side];
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double* kr = &K[static_cast<std::size_t>(i) * m];
+        double acc = 0.0;
+        for (int jj = 0; jj < n; ++jj) acc += z[jj] * kr[j - jj + n - 1];
+        psi[index(i, j)] += acc;
+      }
+  }
 }
 
 vec2 vorticity_grid::unit_cell_velocity(std::size_t k, vec2 p) const {
@@ -305,6 +451,20 @@ std::vector<double> vorticity_grid::transport(const std::vector<double>& psi) co
     const double t = (p - ps[a - 1]) / (ps[a] - ps[a - 1]);
     const double zeta = zs[a - 1] + t * (zs[a] - zs[a - 1]);
     zp[k] = zeta - zeta0_[k];
+  }
+  return zp;
+}
+
+std::vector<double> vorticity_grid::held_vorticity(const std::vector<double>& psi, double shift) const {
+  const onset_model& o = *onset_;
+  const double band = o.vorticity_band();
+  std::vector<double> zp(psi.size(), 0.0);
+  for (std::size_t k = 0; k < psi.size(); ++k) {
+    if (blocked_[k]) continue;
+    const double target = psi[k] + shift, n = o.wind_height(nodes_[k]);
+    const double y = upstream_height(o, target, n);
+    if (std::abs(y) > band && std::abs(n) > band) continue;
+    zp[k] = o.upstream_vorticity(y) - o.upstream_vorticity(n);
   }
   return zp;
 }

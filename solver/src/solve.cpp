@@ -33,9 +33,21 @@ const char* to_string(solve_status s) {
   return "unknown";
 }
 
+const char* to_string(datum_kind k) {
+  switch (k) {
+    case datum_kind::stagnation_height: return "stagnation_height";
+    case datum_kind::inflow_edge: return "inflow_edge";
+    case datum_kind::height: return "height";
+  }
+  return "unknown";
+}
+
 namespace {
 
 constexpr double pi = std::numbers::pi;
+// Length of the held datum's continuation beyond the square, in domain sizes
+// (vorticity_grid::set_continuation; 1 and 10 give the same Cl to 2e-4).
+constexpr double continuation_reach = 4.0;
 
 bool finite_all(std::initializer_list<double> xs) {
   return std::all_of(xs.begin(), xs.end(), [](double x) { return std::isfinite(x); });
@@ -93,6 +105,36 @@ class anderson_mixer {
   std::vector<Eigen::VectorXd> dx_, df_;
 };
 
+struct stagnation_point {
+  vec2 at;     // on the contour
+  vec2 probe;  // 1e-7 chord outside it along the normal
+};
+
+// The front stagnation point: V_s changes sign from negative (lower surface,
+// flow toward the TE is along -t) to positive; the crossing nearest the LE,
+// linear in arc length along control i -> node i+1 -> control i+1. Without a
+// crossing, the leading-edge node.
+stagnation_point find_stagnation(const panel_geometry& g, const Eigen::VectorXd& vs) {
+  const int n = g.size();
+  int best = -1;
+  for (int i = 0; i + 1 < n; ++i)
+    if (vs[i] < 0.0 && vs[i + 1] >= 0.0 && (best < 0 || g.control[i].x < g.control[best].x)) best = i;
+  vec2 s = g.nodes[g.lower];
+  vec2 nrm{-1.0, 0.0};
+  if (best >= 0) {
+    const double d0 = g.length[best] - g.cp_offset[best], d1 = g.cp_offset[best + 1];
+    const double at = vs[best] / (vs[best] - vs[best + 1]) * (d0 + d1);
+    const vec2 nd = g.nodes[best + 1];
+    const int pj = at <= d0 ? best : best + 1;
+    const vec2 c = g.control[pj];
+    const double u = at <= d0 ? at / d0 : (at - d0) / d1;
+    s = at <= d0 ? vec2{c.x + (nd.x - c.x) * u, c.y + (nd.y - c.y) * u}
+                 : vec2{nd.x + (c.x - nd.x) * u, nd.y + (c.y - nd.y) * u};
+    nrm = g.normal(pj);
+  }
+  return {s, {s.x + 1e-7 * nrm.x, s.y + 1e-7 * nrm.y}};
+}
+
 struct upstream_point {
   double x = 0, y = 0, speed = 0;
 };
@@ -112,27 +154,8 @@ struct upstream_point {
 template <class Psi>
 upstream_point find_upstream(const panel_geometry& g, const Eigen::VectorXd& vs, const onset_model& onset,
                              const domain& d, Psi psi) {
-  const int n = g.size();
-  // Stagnation point: V_s changes sign from negative (lower surface, flow
-  // toward the TE is along -t) to positive; take the crossing nearest the LE.
-  int best = -1;
-  for (int i = 0; i + 1 < n; ++i)
-    if (vs[i] < 0.0 && vs[i + 1] >= 0.0 && (best < 0 || g.control[i].x < g.control[best].x)) best = i;
-  vec2 s = g.nodes[g.lower];
-  vec2 nrm{-1.0, 0.0};
-  if (best >= 0) {
-    // Linear in arc length along control i -> node i+1 -> control i+1.
-    const double d0 = g.length[best] - g.cp_offset[best], d1 = g.cp_offset[best + 1];
-    const double at = vs[best] / (vs[best] - vs[best + 1]) * (d0 + d1);
-    const vec2 nd = g.nodes[best + 1];
-    const int pj = at <= d0 ? best : best + 1;
-    const vec2 c = g.control[pj];
-    const double u = at <= d0 ? at / d0 : (at - d0) / d1;
-    s = at <= d0 ? vec2{c.x + (nd.x - c.x) * u, c.y + (nd.y - c.y) * u}
-                 : vec2{nd.x + (c.x - nd.x) * u, nd.y + (c.y - nd.y) * u};
-    nrm = g.normal(pj);
-  }
-  const vec2 probe{s.x + 1e-7 * nrm.x, s.y + 1e-7 * nrm.y};
+  const stagnation_point sp = find_stagnation(g, vs);
+  const vec2 s = sp.at, probe = sp.probe;
   const double target = psi(probe);
   const double xl = d.center.x - 0.5 * d.size;
   const double yb = d.center.y - 0.5 * d.size, yt = d.center.y + 0.5 * d.size;
@@ -224,6 +247,11 @@ std::string validate(const solve_case& c) {
   if (!(c.iterate.relaxation > 0.0 && c.iterate.relaxation <= 1.0)) return "iteration.relaxation: must satisfy 0 < w <= 1";
   if (!c.cp_reference.stagnation_streamline && !(std::isfinite(c.cp_reference.speed) && c.cp_reference.speed > 0.0))
     return "reference.speed: must be > 0";
+  if (c.datum.kind == datum_kind::height) {
+    if (!std::isfinite(c.datum.height) || std::abs(c.datum.height) > half)
+      return "datum.height: must be finite and inside the square, |height| <= size/2";
+    if (c.vertical_draft) return "datum.height: a stated height needs a headwind without a draft";
+  }
   return {};
 }
 
@@ -327,7 +355,22 @@ solve_result solve(const solve_case& c, const solve_control& control) {
     r.converged = false;
     return r;
   }
-  return solve(pa, c, control);
+  solve_result r = solve(pa, c, control);
+  if (r.status == solve_status::ok && c.estimate_uncertainty &&
+      !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity()) {
+    // The companion: half the grid resolution, half the panels, same square.
+    solve_case cc = c;
+    cc.estimate_uncertainty = false;
+    cc.want_field = false;
+    cc.grid_domain.grid = (c.grid_domain.grid - 1) / 2 + 1;
+    cc.panels.lower = std::max(2, c.panels.lower / 2);
+    cc.panels.upper = std::max(2, c.panels.upper / 2);
+    if (validate(cc).empty()) {
+      const solve_result rc = solve(cc, {nullptr, control.cancel});
+      if (rc.status == solve_status::ok) r.cl_uncertainty = std::abs(r.cl - rc.cl);
+    }
+  }
+  return r;
 }
 
 std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<double>& alphas_deg,
@@ -495,6 +538,18 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
     }
   };
 
+  // Which datum the iteration holds: a stated one for parallel headwinds,
+  // the inflow edge (VORFLD transport) otherwise.
+  const bool held = rotational && onset.parallel_headwind() && c.datum.kind != datum_kind::inflow_edge;
+  r.datum_used = held || !rotational ? c.datum.kind : datum_kind::inflow_edge;
+  double datum_height = c.datum.height;
+  // Total stream function at a point off the grid (onset, panels, cells).
+  if (held) grid->set_continuation(continuation_reach * c.grid_domain.size);
+  auto point_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, vec2 p) {
+    return onset.stream_function(p) + panel_stream_function(g, sigma, gamma, p) + grid->vorticity_stream(zp, p) +
+           grid->continuation_stream(zp, p);
+  };
+
   Eigen::VectorXd gamma, gamma_prev;
   std::vector<vec2> extra;
   const double scale = onset.speed_scale();
@@ -519,12 +574,28 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       } else {
         for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
       }
+      if (held)
+        for (int i = 0; i < n; ++i) {
+          const vec2 w = grid->continuation_velocity(zeta_used, g.control[i]);
+          extra[i].x += w.x;
+          extra[i].y += w.y;
+        }
     }
     gamma = sys->solve_vortices(v0, sigma, extra);
     r.iterations = k;
     if (!rotational) break;
     grid_stream(gamma, zeta_used, psi);
-    zeta_next = grid->transport(psi);
+    if (held) grid->add_continuation_stream_at_nodes(zeta_used, psi);
+    if (held) {
+      // psi_body from the dividing streamline at the stagnation point; the
+      // shift maps it to psi_up(y_s).
+      const stagnation_point sp = find_stagnation(g, sys->surface_speed(v0, sigma, gamma, extra));
+      if (c.datum.kind == datum_kind::stagnation_height) datum_height = onset.wind_height(sp.at);
+      const double shift = onset.upstream_stream(datum_height) - point_stream(gamma, zeta_used, sp.probe);
+      zeta_next = grid->held_vorticity(psi, shift);
+    } else {
+      zeta_next = grid->transport(psi);
+    }
     {
       const Eigen::Map<const Eigen::VectorXd> x(zeta_prime.data(), static_cast<Eigen::Index>(g2));
       const Eigen::Map<const Eigen::VectorXd> tx(zeta_next.data(), static_cast<Eigen::Index>(g2));
@@ -559,8 +630,15 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   const Eigen::VectorXd vs = sys->surface_speed(v0, sigma, gamma, extra);
 
   // U(y_inf): far-upstream speed on the stagnation streamline.
-  const upstream_point up =
+  upstream_point up =
       find_upstream(g, vs, onset, c.grid_domain, [&](vec2 p) { return onset.stream_function(p); });
+  if (held) {
+    // The layer held by the datum arrives at the stagnation point; y_upstream
+    // is where that layer crosses the left edge (airfoil axes).
+    up.speed = onset.upstream_speed(datum_height);
+    up.y = (datum_height + up.x * std::sin(alpha)) / std::cos(alpha);
+  }
+  r.datum_height = held ? datum_height : onset.wind_height({up.x, up.y});
   r.u_upstream = up.speed;
   r.y_upstream = up.y;
   r.x_upstream = up.x;

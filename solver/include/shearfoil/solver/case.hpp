@@ -122,6 +122,30 @@ struct reference {
   double speed = 1.0;  // used when stagnation_streamline is false
 };
 
+// The datum of a rotational headwind: which layer of the upstream profile
+// U_up(n) reaches the body. In steady 2-D Euler flow every streamline keeps
+// the vorticity omega_up(n) = -U_up'(n) of the layer it came from, so the flow
+// is fixed once the upstream height y_s of the dividing streamline (the one
+// that wets the body) is stated: psi_body = psi_up(y_s), psi_up(n) = int_0^n
+// U_up, and every point carries omega(psi) = omega_up(Y) with psi_up(Y) = psi
+// (psi shifted so the body maps to y_s).
+//  - stagnation_height: y_s is the wind-frame height n of the front stagnation
+//    point, found with the solution. Independent of the domain size. Default.
+//  - inflow_edge: the profile is undisturbed on the inflow edge of the S x S
+//    square (the dissertation's VORFLD); the lift then depends on S, since the
+//    circulation displaces the layers by about Gamma / (2 pi U) per e-fold of
+//    distance upstream. For reproducing the seed.
+//  - height: y_s = `height` (chords, wind frame, n measured from the LE).
+// Drafts and sampled onsets (wind-field stations) are not parallel Euler flows
+// upstream; they always use inflow_edge transport.
+enum class datum_kind { stagnation_height, inflow_edge, height };
+struct upstream_datum {
+  datum_kind kind = datum_kind::stagnation_height;
+  double height = 0.0;  // used when kind == height
+};
+
+const char* to_string(datum_kind kind);
+
 struct solve_case {
   airfoil shape = naca4{};
   paneling panels{};
@@ -131,6 +155,10 @@ struct solve_case {
   domain grid_domain{};
   iteration iterate{};
   reference cp_reference{};
+  upstream_datum datum{};
+  // Solve a companion case at half the grid resolution and half the panels to
+  // state the numerical uncertainty of Cl (rotational onsets, solve(case) only).
+  bool estimate_uncertainty = true;
   bool want_field = false;  // return the grid fields of the rotational iteration
 };
 
@@ -179,6 +207,21 @@ struct solve_result {
                                  // the onset is rotated about the leading edge)
   double x_upstream = 0.0;       // that point's x (the left edge, or on the top
                                  // or bottom edge when a draft carries it there)
+
+  // The datum the rotational iteration held (see upstream_datum) and the
+  // upstream height y_s of the dividing streamline it implies (chords, wind
+  // frame). For irrotational onsets the datum plays no part: kind is the
+  // case's, height the stagnation point's.
+  datum_kind datum_used = datum_kind::stagnation_height;
+  double datum_height = 0.0;
+
+  // Numerical uncertainty of Cl for rotational onsets: |Cl - Cl_c| with Cl_c
+  // the same case on a grid of half the resolution ((G - 1)/2 + 1 nodes per
+  // side, same square) and half the panels. The discretisation converges at
+  // about second order, so this bounds the error of Cl by a factor of about 3.
+  // Absent for irrotational onsets, prepared-airfoil solves (polars, flights)
+  // and when the companion could not be solved.
+  std::optional<double> cl_uncertainty;
 
   // Per panel, in solver order (trailing edge -> lower -> leading edge ->
   // upper -> trailing edge). x, y are control points; nodes has N + 1 points.

@@ -33,6 +33,21 @@ class onset_model {
   virtual bool constant_vorticity() const = 0;
   // A representative speed scale (the iteration tolerance is relative to it).
   virtual double speed_scale() const = 0;
+
+  // A parallel headwind U_up(n) (no draft) is a steady Euler flow upstream:
+  // the rotational iteration can then hold a stated datum (upstream_datum,
+  // case.hpp) instead of transporting vorticity from the inflow edge.
+  virtual bool parallel_headwind() const { return false; }
+  // Wind-frame height n = -x sin(alpha) + y cos(alpha) of p (chords).
+  virtual double wind_height(vec2 p) const { return p.y; }
+  // Upstream profile, for parallel headwinds: U_up(n), psi_up(n) = int_0^n
+  // U_up and omega_up(n) = -U_up'(n).
+  virtual double upstream_speed(double) const { return speed_scale(); }
+  virtual double upstream_stream(double n) const { return speed_scale() * n; }
+  virtual double upstream_vorticity(double) const { return 0.0; }
+  // Half-width of the band |n| < w outside which omega_up vanishes to double
+  // precision (infinity when it does not: linear shear).
+  virtual double vorticity_band() const { return 0.0; }
 };
 
 class onset_field final : public onset_model {
@@ -46,6 +61,12 @@ class onset_field final : public onset_model {
   bool constant_vorticity() const override;
   // The headwind's reference speed.
   double speed_scale() const override;
+  bool parallel_headwind() const override { return !draft_; }
+  double wind_height(vec2 p) const override { return -p.x * sa_ + p.y * ca_; }
+  double upstream_speed(double n) const override { return headwind_speed(n); }
+  double upstream_stream(double n) const override { return headwind_integral(n); }
+  double upstream_vorticity(double n) const override { return -headwind_shear(n); }
+  double vorticity_band() const override;
 
  private:
   double headwind_speed(double n) const;

@@ -83,6 +83,28 @@ class vorticity_grid {
   // (VORFLD).
   std::vector<double> transport(const std::vector<double>& psi) const;
 
+  // New perturbation vorticity of a parallel headwind held by a stated datum
+  // (upstream_datum, case.hpp): each outside node carries the upstream
+  // vorticity of its streamline, omega_up(Y) - omega_up(n_k) with psi_up(Y) =
+  // psi_k + shift (shift = psi_up(y_s) - psi_body), Y found by Newton's method
+  // from n_k. Independent of the domain: no inflow boundary is involved.
+  std::vector<double> held_vorticity(const std::vector<double>& psi, double shift) const;
+
+  // Continuation beyond the square for a held datum: far from the airfoil a
+  // jet is displaced by a slowly varying amount (about Gamma / (2 pi U) per
+  // e-fold of distance), so its perturbation vorticity does not end at the
+  // square. The displacement part of each side edge's column (least-squares
+  // fit delta omega_up'(n), which has no net vorticity and no first moment) is
+  // continued along the wind as strips, `reach` chords upstream of the left
+  // edge and downstream of the right one. Measured: it halves the error that
+  // the square's size leaves (against the independent Euler solution);
+  // ignoring the logarithmic growth of delta beyond the edge is the rest.
+  // reach <= 0: none.
+  void set_continuation(double reach);
+  vec2 continuation_velocity(const std::vector<double>& zeta_prime, vec2 p) const;
+  double continuation_stream(const std::vector<double>& zeta_prime, vec2 p) const;
+  void add_continuation_stream_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& psi) const;
+
  private:
   int n_;
   double h_, x0_, y0_;
@@ -95,7 +117,12 @@ class vorticity_grid {
   const onset_model* onset_;
   void set_onset();
   std::vector<double> u0_, v0_, zeta0_, psi0_;
-  std::shared_ptr<grid_convolver> conv_;  // kernels: 0 = u, 1 = v, 2 = psi of a unit cell
+  std::shared_ptr<grid_convolver> conv_;
+  double reach_ = 0.0, ca_ = 1.0, sa_ = 0.0;  // continuation length; wind direction
+  std::vector<double> edge_profile(const std::vector<double>& zeta_prime, int side) const;
+  vec2 strip_velocity(int side, int j, vec2 p) const;
+  double strip_stream(int side, int j, vec2 p) const;
+  std::vector<double> cont_psi_[2];  // per edge: stream of a unit strip, index i (2n-1) + (dj + n-1)  // kernels: 0 = u, 1 = v, 2 = psi of a unit cell
 };
 
 // Fourth-order first derivative of equally spaced samples f at index i (eq.
