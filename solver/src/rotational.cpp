@@ -201,13 +201,33 @@ std::vector<unsigned char> blocked_nodes(const std::vector<vec2>& nodes, const p
     out[k] = inside_contour(g.nodes, nodes[k]) || distance_to_contour(g.nodes, nodes[k]) < 1e-6;
   return out;
 }
+// Fraction of each node's h x h cell outside the contour: 8 x 8 midpoint
+// samples for cells within a cell's half-diagonal of the contour, 0 or 1
+// elsewhere.
+std::vector<double> outside_fractions(const std::vector<vec2>& nodes, const std::vector<unsigned char>& blocked,
+                                      const panel_geometry& g, double h) {
+  std::vector<double> out(nodes.size());
+  constexpr int q = 8;
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    out[k] = blocked[k] ? 0.0 : 1.0;
+    if (distance_to_contour(g.nodes, nodes[k]) > 0.75 * h) continue;
+    int outside = 0;
+    for (int a = 0; a < q; ++a)
+      for (int b = 0; b < q; ++b)
+        outside += !inside_contour(g.nodes, {nodes[k].x + ((a + 0.5) / q - 0.5) * h, nodes[k].y + ((b + 0.5) / q - 0.5) * h});
+    out[k] = double(outside) / (q * q);
+  }
+  return out;
+}
 }  // namespace
 
 vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset)
     : n_(d.grid), h_(d.size / (d.grid - 1)), x0_(d.center.x - 0.5 * d.size), y0_(d.center.y - 0.5 * d.size), d_(d),
       node_store_(std::make_shared<const std::vector<vec2>>(grid_nodes(d))),
       blocked_store_(std::make_shared<const std::vector<unsigned char>>(blocked_nodes(*node_store_, g))),
-      nodes_(*node_store_), blocked_(*blocked_store_), onset_(&onset) {
+      nodes_(*node_store_), blocked_(*blocked_store_),
+      outside_store_(std::make_shared<const std::vector<double>>(outside_fractions(*node_store_, *blocked_store_, g, h_))),
+      outside_(*outside_store_), onset_(&onset) {
   const int n = n_;
   // Kernel tables for node-to-node offsets (di, dj) in [-(n-1), n-1].
   const int m = 2 * n - 1;
@@ -226,7 +246,8 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
 
 vorticity_grid::vorticity_grid(const vorticity_grid& o, const onset_model& onset)
     : n_(o.n_), h_(o.h_), x0_(o.x0_), y0_(o.y0_), d_(o.d_), node_store_(o.node_store_), blocked_store_(o.blocked_store_),
-      nodes_(*node_store_), blocked_(*blocked_store_), onset_(&onset), conv_(o.conv_) {
+      nodes_(*node_store_), blocked_(*blocked_store_), outside_store_(o.outside_store_), outside_(*outside_store_),
+      onset_(&onset), conv_(o.conv_) {
   set_onset();
 }
 
@@ -455,16 +476,18 @@ std::vector<double> vorticity_grid::transport(const std::vector<double>& psi) co
   return zp;
 }
 
-std::vector<double> vorticity_grid::held_vorticity(const std::vector<double>& psi, double shift) const {
+std::vector<double> vorticity_grid::held_vorticity(const std::vector<double>& psi, double shift, double y_s) const {
   const onset_model& o = *onset_;
   const double band = o.vorticity_band();
   std::vector<double> zp(psi.size(), 0.0);
   for (std::size_t k = 0; k < psi.size(); ++k) {
-    if (blocked_[k]) continue;
-    const double target = psi[k] + shift, n = o.wind_height(nodes_[k]);
-    const double y = upstream_height(o, target, n);
+    if (outside_[k] == 0.0) continue;
+    const double n = o.wind_height(nodes_[k]);
+    // A node inside the contour whose cell reaches outside: that part lies on
+    // the body streamline, layer y_s.
+    const double y = blocked_[k] ? y_s : upstream_height(o, psi[k] + shift, n);
     if (std::abs(y) > band && std::abs(n) > band) continue;
-    zp[k] = o.upstream_vorticity(y) - o.upstream_vorticity(n);
+    zp[k] = outside_[k] * (o.upstream_vorticity(y) - o.upstream_vorticity(n));
   }
   return zp;
 }

@@ -290,7 +290,7 @@ void fill_cell_matrices(const vorticity_grid& grid, const panel_geometry& g, Eig
   cv.resize(n, static_cast<Eigen::Index>(g2));
   for (std::size_t k = 0; k < g2; ++k)
     for (int i = 0; i < n; ++i) {
-      const vec2 w = grid.blocked()[k] ? vec2{0.0, 0.0} : grid.unit_cell_velocity(k, g.control[i]);
+      const vec2 w = grid.outside_fraction()[k] == 0.0 ? vec2{0.0, 0.0} : grid.unit_cell_velocity(k, g.control[i]);
       cu(i, static_cast<Eigen::Index>(k)) = w.x;
       cv(i, static_cast<Eigen::Index>(k)) = w.y;
     }
@@ -592,7 +592,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       const stagnation_point sp = find_stagnation(g, sys->surface_speed(v0, sigma, gamma, extra));
       if (c.datum.kind == datum_kind::stagnation_height) datum_height = onset.wind_height(sp.at);
       const double shift = onset.upstream_stream(datum_height) - point_stream(gamma, zeta_used, sp.probe);
-      zeta_next = grid->held_vorticity(psi, shift);
+      zeta_next = grid->held_vorticity(psi, shift, datum_height);
     } else {
       zeta_next = grid->transport(psi);
     }
@@ -600,7 +600,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       const Eigen::Map<const Eigen::VectorXd> x(zeta_prime.data(), static_cast<Eigen::Index>(g2));
       const Eigen::Map<const Eigen::VectorXd> tx(zeta_next.data(), static_cast<Eigen::Index>(g2));
       const Eigen::VectorXd nx = mixer.next(x, tx);
-      for (std::size_t q = 0; q < g2; ++q) zeta_prime[q] = grid->blocked()[q] ? 0.0 : nx[static_cast<Eigen::Index>(q)];
+      for (std::size_t q = 0; q < g2; ++q) zeta_prime[q] = grid->outside_fraction()[q] == 0.0 ? 0.0 : nx[static_cast<Eigen::Index>(q)];
     }
     if (k > 1) {
       const double res = (gamma - gamma_prev).cwiseAbs().maxCoeff() / scale;

@@ -87,8 +87,12 @@ class vorticity_grid {
   // (upstream_datum, case.hpp): each outside node carries the upstream
   // vorticity of its streamline, omega_up(Y) - omega_up(n_k) with psi_up(Y) =
   // psi_k + shift (shift = psi_up(y_s) - psi_body), Y found by Newton's method
-  // from n_k. Independent of the domain: no inflow boundary is involved.
-  std::vector<double> held_vorticity(const std::vector<double>& psi, double shift) const;
+  // from n_k; no inflow boundary is involved. Cells cut by the contour carry
+  // it times their outside fraction (inside nodes: Y = y_s), which makes the
+  // body's edge second-order accurate instead of first.
+  std::vector<double> held_vorticity(const std::vector<double>& psi, double shift, double y_s) const;
+  // Fraction of node k's cell outside the airfoil (0 inside, 1 away from it).
+  const std::vector<double>& outside_fraction() const { return outside_; }
 
   // Continuation beyond the square for a held datum: far from the airfoil a
   // jet is displaced by a slowly varying amount (about Gamma / (2 pi U) per
@@ -114,6 +118,8 @@ class vorticity_grid {
   std::shared_ptr<const std::vector<unsigned char>> blocked_store_;
   const std::vector<vec2>& nodes_;
   const std::vector<unsigned char>& blocked_;
+  std::shared_ptr<const std::vector<double>> outside_store_;
+  const std::vector<double>& outside_;
   const onset_model* onset_;
   void set_onset();
   std::vector<double> u0_, v0_, zeta0_, psi0_;
