@@ -1435,6 +1435,9 @@ parsed_case parse_case(const json& submitted, const windfield_resolver& resolver
       diags.push_back({{"draft"}, "is not allowed with a wind_field onset (the field carries its own vertical wind)"});
     onset_wind = check_wind_onset(normalized["onset"], resolver, diags);
   }
+  if (normalized.at("datum").is_object() && (wind || document.contains("draft")))
+    diags.push_back({{"datum"}, "a stated height needs a headwind without a draft (drafts and wind fields are "
+                                "transported from the square's inflow edge)"});
   sweep_plan plan;
   case_kind kind = wind ? case_kind::station : case_kind::single;
   if (normalized.contains("sweep")) {
@@ -1479,6 +1482,11 @@ parsed_case parse_case(const json& submitted, const windfield_resolver& resolver
   const json& ref = normalized.at("reference");
   c.cp_reference.stagnation_streamline = ref.is_string();
   if (ref.is_object()) c.cp_reference.speed = ref.at("speed").get<double>();
+  const json& datum = normalized.at("datum");
+  c.datum.kind = datum.is_object()            ? solver::datum_kind::height
+                 : datum == "inflow_edge"     ? solver::datum_kind::inflow_edge
+                                              : solver::datum_kind::stagnation_height;
+  if (datum.is_object()) c.datum.height = datum.at("height").get<double>();
   c.want_field = normalized.at("output").at("field").get<bool>();
 
   result.value = std::move(c);
@@ -1505,7 +1513,10 @@ json result_to_json(const solver::solve_result& r, const json& normalized_case) 
                     {"speed", number_or_null(r.reference_speed)},
                     {"u_upstream", number_or_null(r.u_upstream)},
                     {"x_upstream", number_or_null(r.x_upstream)},
-                    {"y_upstream", number_or_null(r.y_upstream)}};
+                    {"y_upstream", number_or_null(r.y_upstream)},
+                    {"datum", solver::to_string(r.datum_used)},
+                    {"datum_height", number_or_null(r.datum_height)}};
+  if (r.cl_uncertainty) j["cl_uncertainty"] = number_or_null(*r.cl_uncertainty);
   auto surface = [](const solver::surface_cp& sc) {
     return json{{"x", numbers(sc.x)}, {"y", numbers(sc.y)}, {"cp", numbers(sc.cp)}};
   };

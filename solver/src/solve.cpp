@@ -248,8 +248,8 @@ std::string validate(const solve_case& c) {
   if (!c.cp_reference.stagnation_streamline && !(std::isfinite(c.cp_reference.speed) && c.cp_reference.speed > 0.0))
     return "reference.speed: must be > 0";
   if (c.datum.kind == datum_kind::height) {
-    if (!std::isfinite(c.datum.height) || std::abs(c.datum.height) > half)
-      return "datum.height: must be finite and inside the square, |height| <= size/2";
+    if (!std::isfinite(c.datum.height) || std::abs(c.datum.height) > 100.0)
+      return "datum.height: must be finite, |height| <= 100 chords";
     if (c.vertical_draft) return "datum.height: a stated height needs a headwind without a draft";
   }
   return {};

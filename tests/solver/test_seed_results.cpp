@@ -29,9 +29,12 @@ const json& find_case(const std::string& id) {
 }
 
 // Builds the case from a seed-results set-up (cambered Joukowski, 100 panels,
-// RCP 0.6, 41 x 41 on 10 x 10, tolerance 1e-4, as the file's "about" says).
+// RCP 0.6, 41 x 41 on 10 x 10, tolerance 1e-4, as the file's "about" says),
+// with the dissertation's datum: the profile undisturbed on the square's
+// inflow edge.
 solve_case from_setup(const json& s) {
   solve_case c;
+  c.datum.kind = datum_kind::inflow_edge;
   const std::string foil = s.at("airfoil");
   c.shape = foil.rfind("symmetric", 0) == 0 ? joukowski{{-0.092376, 0.0}, 1.092376} : joukowski{{-0.05, 0.05}, 0.5};
   c.alpha_deg = s.at("alpha_deg");
