@@ -1,6 +1,10 @@
 // Solver benchmarks: the speed targets and scaling.
 //   BM_UniformFullSolve/100      uniform flow, 100 panels, whole solve()   (target <= 1 ms)
-//   BM_AppendixE                 Gaussian jet of Appendix E, 41 x 41, to convergence (target <= 50 ms)
+//   BM_AppendixE                 Gaussian jet of Appendix E at the defaults (41 x 41, 100 panels,
+//                                stagnation-height datum, with the companion solve that states
+//                                cl_uncertainty), to convergence (target <= 50 ms)
+//   BM_AppendixEInflowEdge       the same with the dissertation's inflow-edge datum, no companion
+//   BM_AppendixERefined          the refined study: S 40, G 161, N 400 (target <= 1 s)
 //   BM_UniformPanels/N           N = 50 .. 800
 //   BM_JetGrid/G                 G = 21 .. 161 (100 panels)
 //   BM_JetPanels/N               N = 50 .. 800 (41 x 41)
@@ -48,6 +52,22 @@ BENCHMARK(BM_UniformFullSolve)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 static void BM_AppendixE(benchmark::State& state) { run(state, jet_case(100, 41)); }
 BENCHMARK(BM_AppendixE)->Unit(benchmark::kMillisecond);
+
+static void BM_AppendixEInflowEdge(benchmark::State& state) {
+  solve_case c = jet_case(100, 41);
+  c.datum.kind = datum_kind::inflow_edge;
+  c.estimate_uncertainty = false;
+  run(state, c);
+}
+BENCHMARK(BM_AppendixEInflowEdge)->Unit(benchmark::kMillisecond);
+
+static void BM_AppendixERefined(benchmark::State& state) {
+  solve_case c = jet_case(400, 161);
+  c.grid_domain.size = 40.0;
+  c.estimate_uncertainty = false;
+  run(state, c);
+}
+BENCHMARK(BM_AppendixERefined)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 static void BM_UniformPanels(benchmark::State& state) { run(state, uniform_case(static_cast<int>(state.range(0)))); }
 BENCHMARK(BM_UniformPanels)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Unit(benchmark::kMillisecond);

@@ -70,7 +70,8 @@ inline std::vector<json> valid_cases() {
     "upper_panels": 29, "lower_panels": 19, "alpha_deg": -3.5,
     "onset": {"type": "gaussian", "speed": 13, "amplitude": 0.5, "width": 1.5},
     "domain": {"size": 8, "grid": 21, "center": [0.5, 0]},
-    "iteration": {"max": 30, "tolerance": 0.001, "relaxation": 1}, "output": {"field": true}})"));
+    "iteration": {"max": 30, "tolerance": 0.001, "relaxation": 1}, "output": {"field": true},
+    "datum": {"height": 0.1}})"));
   out.push_back(json::parse(R"({
     "airfoil": {"type": "joukowski", "center": [-0.092376, 0], "radius": 1.092376},
     "alpha_deg": 10, "onset": {"type": "uniform", "speed": 2},

@@ -67,6 +67,8 @@ TEST(ParseCase, DefaultsMatchTheSolverTypes) {
   EXPECT_EQ(n["domain"], json::parse(R"({"size": 10, "grid": 41, "center": [0, 0]})"));
   EXPECT_EQ(n["iteration"], json::parse(R"({"max": 100, "tolerance": 0.0001, "relaxation": 0.7})"));
   EXPECT_EQ(n["reference"], "stagnation_streamline");
+  EXPECT_EQ(n["datum"], "stagnation_height");
+  EXPECT_EQ(c.datum.kind, d.datum.kind);
   EXPECT_EQ(n["output"], json::parse(R"({"field": false})"));
   EXPECT_FALSE(n.contains("draft"));
   EXPECT_FALSE(n.contains("name"));
@@ -235,6 +237,31 @@ TEST(ParseCase, JoukowskiMustEncloseTheOrigin) {
 }
 
 // ---------------------------------------------------------------- bad input, by class (issue 2)
+
+TEST(ParseCase, Datum) {
+  const json jet = {{"onset", {{"type", "gaussian"}, {"amplitude", 1}, {"width", 1}}}};
+  auto parsed = [&](const json& datum) {
+    json doc = minimal_case();
+    doc.merge_patch(jet);
+    doc["datum"] = datum;
+    auto p = parse_case(doc);
+    EXPECT_TRUE(p.errors.empty()) << describe(p.errors);
+    return p.value.value_or(solver::solve_case{});
+  };
+  EXPECT_EQ(parsed("stagnation_height").datum.kind, solver::datum_kind::stagnation_height);
+  EXPECT_EQ(parsed("inflow_edge").datum.kind, solver::datum_kind::inflow_edge);
+  const solver::solve_case h = parsed({{"height", -0.25}});
+  EXPECT_EQ(h.datum.kind, solver::datum_kind::height);
+  EXPECT_DOUBLE_EQ(h.datum.height, -0.25);
+}
+
+TEST(ParseCaseBadInput, Datum) {
+  expect_one_error(errors_with({{"datum", {{"height", 101}}}}), "/datum/height", "100");
+  expect_one_error(errors_with({{"datum", {{"height", 0.1}, {"at", 2}}}}), "/datum/at", "");
+  EXPECT_EQ(errors_with({{"datum", "upstream"}}).at(0).pointer, "/datum");
+  expect_one_error(errors_with({{"datum", {{"height", 0.1}}}, {"draft", {{"type", "cosine"}, {"speed", 1}}}}),
+                   "/datum", "without a draft");
+}
 
 TEST(ParseCaseBadInput, UnknownType) {
   expect_one_error(errors_with({{"airfoil", {{"type", "naca5"}}}}), "/airfoil/type",
