@@ -304,33 +304,56 @@ void vorticity_grid::set_continuation(double reach) {
   const int n = n_, m = 2 * n - 1;
   if (reach_ <= 0.0) return;
   for (int side = 0; side < 2; ++side) {
-    cont_psi_[side].assign(static_cast<std::size_t>(n) * m, 0.0);
-    // Translation invariance along the edge: node (i, j) and the strip of row
-    // j - dj are node (i, dj) and the strip of row 0.
+    // The edge column's displacement profile w_j = omega_up'(n_j).
+    std::vector<double>& w = edge_shape_[side];
+    w.assign(n, 0.0);
+    for (int j = 0; j < n; ++j) {
+      const double nj = onset_->wind_height(nodes_[index(side == 0 ? 0 : n - 1, j)]), e = 1e-4 * h_;
+      w[j] = (onset_->upstream_vorticity(nj + e) - onset_->upstream_vorticity(nj - e)) / (2.0 * e);
+    }
+    // Stream function at the nodes of the strips with vorticity w_j (unit
+    // displacement). Translation invariance along the edge: node (i, j) and
+    // the strip of row jj are node (i, j - jj) and the strip of row 0.
+    std::vector<double> k0(static_cast<std::size_t>(n) * m);
     for (int i = 0; i < n; ++i)
       for (int dj = -(n - 1); dj <= n - 1; ++dj)
-        cont_psi_[side][static_cast<std::size_t>(i) * m + (dj + n - 1)] =
-            strip_stream(side, 0, {x0_ + i * h_, y0_ + dj * h_});
+        k0[static_cast<std::size_t>(i) * m + (dj + n - 1)] = strip_stream(side, 0, {x0_ + i * h_, y0_ + dj * h_});
+    std::vector<double>& P = edge_psi_[side];
+    P.assign(nodes_.size(), 0.0);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double* kr = &k0[static_cast<std::size_t>(i) * m];
+        double acc = 0.0;
+        for (int jj = 0; jj < n; ++jj) acc += w[jj] * kr[j - jj + n - 1];
+        P[index(i, j)] = acc;
+      }
   }
 }
 
-std::vector<double> vorticity_grid::edge_profile(const std::vector<double>& zp, int side) const {
-  // The displacement part of the edge column, z_j ~ delta omega_up'(n_j) by
-  // least squares: a uniformly displaced jet, with no net vorticity and no
-  // first moment across the wind (what the far field of a jet is, up to the
-  // slow logarithmic change of delta).
-  const int n = n_;
-  std::vector<double> w(n), out(n, 0.0);
+double vorticity_grid::edge_displacement(const std::vector<double>& zp, int side) const {
+  // Least-squares fit of the edge column by delta w_j: a uniformly displaced
+  // jet, with no net vorticity and no first moment across the wind (the far
+  // field of a jet, up to the slow logarithmic change of delta).
+  if (reach_ <= 0.0) return 0.0;
+  const std::vector<double>& w = edge_shape_[side];
   double a = 0.0, b = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const int k = index(side == 0 ? 0 : n - 1, j);
-    const double nj = onset_->wind_height(nodes_[k]), e = 1e-4 * h_;
-    w[j] = (onset_->upstream_vorticity(nj + e) - onset_->upstream_vorticity(nj - e)) / (2.0 * e);
-    a += w[j] * zp[k];
+  for (int j = 0; j < n_; ++j) {
+    a += w[j] * zp[index(side == 0 ? 0 : n_ - 1, j)];
     b += w[j] * w[j];
   }
-  if (b > 0.0)
-    for (int j = 0; j < n; ++j) out[j] = a / b * w[j];
+  return b > 0.0 ? a / b : 0.0;
+}
+
+vec2 vorticity_grid::continuation_unit_velocity(int side, vec2 p) const {
+  vec2 out{0.0, 0.0};
+  if (reach_ <= 0.0) return out;
+  for (int j = 0; j < n_; ++j) {
+    const double z = edge_shape_[side][j];
+    if (z == 0.0) continue;
+    const vec2 v = strip_velocity(side, j, p);
+    out.x += z * v.x;
+    out.y += z * v.y;
+  }
   return out;
 }
 
@@ -338,13 +361,10 @@ vec2 vorticity_grid::continuation_velocity(const std::vector<double>& zp, vec2 p
   vec2 out{0.0, 0.0};
   if (reach_ <= 0.0) return out;
   for (int side = 0; side < 2; ++side) {
-    const std::vector<double> ep = edge_profile(zp, side);
-    for (int j = 0; j < n_; ++j) {
-      if (ep[j] == 0.0) continue;
-      const vec2 w = strip_velocity(side, j, p);
-      out.x += ep[j] * w.x;
-      out.y += ep[j] * w.y;
-    }
+    const double d = edge_displacement(zp, side);
+    const vec2 v = continuation_unit_velocity(side, p);
+    out.x += d * v.x;
+    out.y += d * v.y;
   }
   return out;
 }
@@ -353,27 +373,20 @@ double vorticity_grid::continuation_stream(const std::vector<double>& zp, vec2 p
   double out = 0.0;
   if (reach_ <= 0.0) return out;
   for (int side = 0; side < 2; ++side) {
-    const std::vector<double> ep = edge_profile(zp, side);
+    const double d = edge_displacement(zp, side);
+    if (d == 0.0) continue;
     for (int j = 0; j < n_; ++j)
-      if (ep[j] != 0.0) out += ep[j] * strip_stream(side, j, p);
+      if (edge_shape_[side][j] != 0.0) out += d * edge_shape_[side][j] * strip_stream(side, j, p);
   }
   return out;
 }
 
 void vorticity_grid::add_continuation_stream_at_nodes(const std::vector<double>& zp, std::vector<double>& psi) const {
   if (reach_ <= 0.0) return;
-  const int n = n_, m = 2 * n - 1;
   for (int side = 0; side < 2; ++side) {
-    const std::vector<double> z = edge_profile(zp, side);
-    if (std::all_of(z.begin(), z.end(), [](double x) { return x == 0.0; })) continue;
-    const std::vector<double>& K = cont_psi_[side];
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double* kr = &K[static_cast<std::size_t>(i) * m];
-        double acc = 0.0;
-        for (int jj = 0; jj < n; ++jj) acc += z[jj] * kr[j - jj + n - 1];
-        psi[index(i, j)] += acc;
-      }
+    const double d = edge_displacement(zp, side);
+    if (d == 0.0) continue;
+    for (std::size_t k = 0; k < psi.size(); ++k) psi[k] += d * edge_psi_[side][k];
   }
 }
 

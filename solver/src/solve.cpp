@@ -544,7 +544,12 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   r.datum_used = held || !rotational ? c.datum.kind : datum_kind::inflow_edge;
   double datum_height = c.datum.height;
   // Total stream function at a point off the grid (onset, panels, cells).
-  if (held) grid->set_continuation(continuation_reach * c.grid_domain.size);
+  std::vector<vec2> cont_unit[2];  // continuation velocity at the control points per unit displacement
+  if (held) {
+    grid->set_continuation(continuation_reach * c.grid_domain.size);
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < n; ++i) cont_unit[side].push_back(grid->continuation_unit_velocity(side, g.control[i]));
+  }
   auto point_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, vec2 p) {
     return onset.stream_function(p) + panel_stream_function(g, sigma, gamma, p) + grid->vorticity_stream(zp, p) +
            grid->continuation_stream(zp, p);
@@ -575,10 +580,12 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
         for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
       }
       if (held)
-        for (int i = 0; i < n; ++i) {
-          const vec2 w = grid->continuation_velocity(zeta_used, g.control[i]);
-          extra[i].x += w.x;
-          extra[i].y += w.y;
+        for (int side = 0; side < 2; ++side) {
+          const double d = grid->edge_displacement(zeta_used, side);
+          for (int i = 0; i < n; ++i) {
+            extra[i].x += d * cont_unit[side][i].x;
+            extra[i].y += d * cont_unit[side][i].y;
+          }
         }
     }
     gamma = sys->solve_vortices(v0, sigma, extra);

@@ -105,6 +105,10 @@ class vorticity_grid {
   // ignoring the logarithmic growth of delta beyond the edge is the rest.
   // reach <= 0: none.
   void set_continuation(double reach);
+  // Least-squares displacement delta of the left (side 0) or right (1) edge
+  // column, chords, and the velocity at p of that side's strips for unit delta.
+  double edge_displacement(const std::vector<double>& zeta_prime, int side) const;
+  vec2 continuation_unit_velocity(int side, vec2 p) const;
   vec2 continuation_velocity(const std::vector<double>& zeta_prime, vec2 p) const;
   double continuation_stream(const std::vector<double>& zeta_prime, vec2 p) const;
   void add_continuation_stream_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& psi) const;
@@ -123,12 +127,12 @@ class vorticity_grid {
   const onset_model* onset_;
   void set_onset();
   std::vector<double> u0_, v0_, zeta0_, psi0_;
-  std::shared_ptr<grid_convolver> conv_;
+  std::shared_ptr<grid_convolver> conv_;  // kernels: 0 = u, 1 = v, 2 = psi of a unit cell
   double reach_ = 0.0, ca_ = 1.0, sa_ = 0.0;  // continuation length; wind direction
-  std::vector<double> edge_profile(const std::vector<double>& zeta_prime, int side) const;
+  std::vector<double> edge_shape_[2];  // per edge: omega_up'(n_j), the displacement profile
+  std::vector<double> edge_psi_[2];    // per edge: stream function at the nodes for unit delta
   vec2 strip_velocity(int side, int j, vec2 p) const;
   double strip_stream(int side, int j, vec2 p) const;
-  std::vector<double> cont_psi_[2];  // per edge: stream of a unit strip, index i (2n-1) + (dj + n-1)  // kernels: 0 = u, 1 = v, 2 = psi of a unit cell
 };
 
 // Fourth-order first derivative of equally spaced samples f at index i (eq.
