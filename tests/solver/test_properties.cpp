@@ -105,12 +105,22 @@ TEST(Properties, NineteenTwentyNinePanelingOfNaca0012HasNoTrailingEdgeCrossing) 
 }
 
 TEST(Properties, GridRefinementChangesLiftByLessThanOneAndAHalfPercent) {
-  const double c21 = solve(jet(1.0, 0.5, 1.0, 21)).cl, c41 = solve(jet(1.0, 0.5, 1.0, 41)).cl,
-               c81 = solve(jet(1.0, 0.5, 1.0, 81)).cl;
+  // The dissertation's claim, for its method (the inflow-edge datum).
+  auto seed = [](solve_case c) {
+    c.datum.kind = datum_kind::inflow_edge;
+    return solve(c).cl;
+  };
+  const double c21 = seed(jet(1.0, 0.5, 1.0, 21)), c41 = seed(jet(1.0, 0.5, 1.0, 41)),
+               c81 = seed(jet(1.0, 0.5, 1.0, 81));
   EXPECT_LT(std::abs(c41 / c21 - 1.0), 0.015);
   EXPECT_LT(std::abs(c81 / c41 - 1.0), 0.015);
   // The Appendix E jet (a = 2.765): 41 -> 81 within 1.5% (21 -> 41 is 3.6%).
-  EXPECT_LT(std::abs(solve(jet(3.5, 2.765, 1.0, 81)).cl / solve(jet(3.5, 2.765, 1.0, 41)).cl - 1.0), 0.015);
+  EXPECT_LT(std::abs(seed(jet(3.5, 2.765, 1.0, 81)) / seed(jet(3.5, 2.765, 1.0, 41)) - 1.0), 0.015);
+  // The default datum converges faster (test_datum.cpp): 0.65587, 0.64598,
+  // 0.64435 at G 21, 41, 81, i.e. 41 -> 81 moves this jet by 0.25 %.
+  const double h21 = solve(jet(1.0, 0.5, 1.0, 21)).cl, h41 = solve(jet(1.0, 0.5, 1.0, 41)).cl,
+               h81 = solve(jet(1.0, 0.5, 1.0, 81)).cl;
+  EXPECT_LT(std::abs(h81 / h41 - 1.0), 0.005) << h21 << " " << h41 << " " << h81;
 }
 
 TEST(Properties, ConstantVorticityNeedsNoIteration) {

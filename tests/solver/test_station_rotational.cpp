@@ -88,6 +88,7 @@ TEST(SampledOnset, ASampledCopyOfAnAnalyticOnsetGivesTheAnalyticAnswer) {
   {
     solve_case c = cambered_joukowski(0.0);
     c.onset = gaussian_jet{3.5, 2.765, 1.0};  // Appendix E
+    c.datum.kind = datum_kind::inflow_edge;   // a sampled onset is always transported from the inflow edge
     cases.push_back({"Appendix E jet", c});
   }
   {
