@@ -358,16 +358,25 @@ solve_result solve(const solve_case& c, const solve_control& control) {
   solve_result r = solve(pa, c, control);
   if (r.status == solve_status::ok && c.estimate_uncertainty &&
       !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity()) {
-    // The companion: half the grid resolution, half the panels, same square.
-    solve_case cc = c;
-    cc.estimate_uncertainty = false;
-    cc.want_field = false;
-    cc.grid_domain.grid = (c.grid_domain.grid - 1) / 2 + 1;
-    cc.panels.lower = std::max(2, c.panels.lower / 2);
-    cc.panels.upper = std::max(2, c.panels.upper / 2);
-    if (validate(cc).empty()) {
-      const solve_result rc = solve(cc, {nullptr, control.cancel});
-      if (rc.status == solve_status::ok) r.cl_uncertainty = std::abs(r.cl - rc.cl);
+    // Two companions: half the grid resolution and half the panels on the
+    // same square; half the square at the same spacing (drafts are defined
+    // on the square, so only the first applies to them).
+    solve_case fine_grid = c, half_square = c;
+    for (solve_case* cc : {&fine_grid, &half_square}) {
+      cc->estimate_uncertainty = false;
+      cc->want_field = false;
+      cc->grid_domain.grid = (c.grid_domain.grid - 1) / 2 + 1;
+    }
+    fine_grid.panels.lower = std::max(2, c.panels.lower / 2);
+    fine_grid.panels.upper = std::max(2, c.panels.upper / 2);
+    half_square.grid_domain.size = 0.5 * c.grid_domain.size;
+    std::vector<const solve_case*> companions{&fine_grid};
+    if (!c.vertical_draft) companions.push_back(&half_square);
+    for (const solve_case* cc : companions) {
+      if (!validate(*cc).empty()) continue;
+      const solve_result rc = solve(*cc, {nullptr, control.cancel});
+      if (rc.status != solve_status::ok) continue;
+      r.cl_uncertainty = std::max(r.cl_uncertainty.value_or(0.0), std::abs(r.cl - rc.cl));
     }
   }
   return r;

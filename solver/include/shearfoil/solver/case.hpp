@@ -156,8 +156,8 @@ struct solve_case {
   iteration iterate{};
   reference cp_reference{};
   upstream_datum datum{};
-  // Solve a companion case at half the grid resolution and half the panels to
-  // state the numerical uncertainty of Cl (rotational onsets, solve(case) only).
+  // Solve companion cases (coarser grid and panels; half the square) to state
+  // the numerical uncertainty of Cl (rotational onsets, solve(case) only).
   bool estimate_uncertainty = true;
   bool want_field = false;  // return the grid fields of the rotational iteration
 };
@@ -215,12 +215,14 @@ struct solve_result {
   datum_kind datum_used = datum_kind::stagnation_height;
   double datum_height = 0.0;
 
-  // Numerical uncertainty of Cl for rotational onsets: |Cl - Cl_c| with Cl_c
-  // the same case on a grid of half the resolution ((G - 1)/2 + 1 nodes per
-  // side, same square) and half the panels. The discretisation converges at
-  // about second order, so this bounds the error of Cl by a factor of about 3.
-  // Absent for irrotational onsets, prepared-airfoil solves (polars, flights)
-  // and when the companion could not be solved.
+  // Numerical uncertainty of Cl for rotational onsets: the larger change of
+  // Cl to two companion solves, (a) a grid of half the resolution ((G - 1)/2
+  // + 1 nodes per side, same square) with half the panels, (b) for headwinds,
+  // half the square at the same spacing. The grid error converges at about
+  // second order and the square's at about first, so this is of the order of
+  // the error left by the grid, the panels and the square. Absent for
+  // irrotational onsets, prepared-airfoil solves (polars, flights) and when
+  // no companion could be solved.
   std::optional<double> cl_uncertainty;
 
   // Per panel, in solver order (trailing edge -> lower -> leading edge ->
