@@ -13,6 +13,8 @@ if(NOT EXISTS "${SHEARFOIL_VALIJSON_DIR}/valijson/validator.hpp")
 endif()
 
 # Files under web/ and schema/ are embedded in the executable at build time.
+# These are data, not sources: the glob (re-checked at every build through
+# CONFIGURE_DEPENDS) picks up a file the page or the schemas add.
 file(GLOB_RECURSE SHEARFOIL_ASSET_FILES CONFIGURE_DEPENDS
      "${PROJECT_SOURCE_DIR}/web/*" "${PROJECT_SOURCE_DIR}/schema/*")
 set(SHEARFOIL_ASSETS_CPP "${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp")
@@ -23,27 +25,44 @@ add_custom_command(
   DEPENDS ${SHEARFOIL_ASSET_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
   COMMENT "Embedding web/ and schema/")
 
-file(GLOB SHEARFOIL_CONTRACT_SOURCES CONFIGURE_DEPENDS contract/*.cpp)
-add_library(shearfoil_contract STATIC ${SHEARFOIL_CONTRACT_SOURCES} "${SHEARFOIL_ASSETS_CPP}")
+add_library(shearfoil_contract STATIC
+  contract/case_json.cpp
+  contract/dat_file.cpp
+  contract/result_json.cpp
+  contract/run_case.cpp
+  contract/schema_check.cpp
+  contract/wind_field.cpp
+  "${SHEARFOIL_ASSETS_CPP}")
 target_include_directories(shearfoil_contract PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(shearfoil_contract SYSTEM PRIVATE "${SHEARFOIL_VALIJSON_DIR}")
 target_link_libraries(shearfoil_contract PUBLIC shearfoil_solver nlohmann_json::nlohmann_json)
 target_compile_definitions(shearfoil_contract PRIVATE SHEARFOIL_VERSION="${PROJECT_VERSION}")
 
-file(GLOB SHEARFOIL_SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
-if(SHEARFOIL_SERVICE_SOURCES)
-  add_library(shearfoil_service STATIC ${SHEARFOIL_SERVICE_SOURCES})
-  target_include_directories(shearfoil_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_link_libraries(shearfoil_service PUBLIC shearfoil_contract SQLite::SQLite3
-                        spdlog::spdlog PkgConfig::HTTPLIB)
-  set(SHEARFOIL_SERVICE_LIB shearfoil_service)
-  find_package(Threads REQUIRED)
-  target_link_libraries(shearfoil_service PUBLIC Threads::Threads)
-endif()
+# The HTTP routes are one file per resource (api_*.cpp) around the route table
+# of http_api.cpp.
+find_package(Threads REQUIRED)
+add_library(shearfoil_service STATIC
+  service/api_jobs.cpp
+  service/api_operations.cpp
+  service/api_results.cpp
+  service/api_support.cpp
+  service/api_sweeps.cpp
+  service/api_wind_fields.cpp
+  service/config.cpp
+  service/cp_output.cpp
+  service/http_api.cpp
+  service/job_store.cpp
+  service/logging.cpp
+  service/metrics.cpp
+  service/problem.cpp
+  service/service.cpp
+  service/stored_wind_fields.cpp
+  service/svg_plot.cpp
+  service/workers.cpp)
+target_include_directories(shearfoil_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(shearfoil_service PUBLIC shearfoil_contract SQLite::SQLite3
+                      spdlog::spdlog PkgConfig::HTTPLIB Threads::Threads)
 
 add_executable(shearfoil main.cpp)
-target_link_libraries(shearfoil PRIVATE shearfoil_contract ${SHEARFOIL_SERVICE_LIB})
-if(SHEARFOIL_SERVICE_LIB)
-  target_compile_definitions(shearfoil PRIVATE SHEARFOIL_HAVE_SERVICE=1)
-endif()
+target_link_libraries(shearfoil PRIVATE shearfoil_contract shearfoil_service)
 target_compile_definitions(shearfoil PRIVATE SHEARFOIL_VERSION="${PROJECT_VERSION}")

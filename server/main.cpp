@@ -1,8 +1,8 @@
 // The `shearfoil` executable: one case on the command line (`solve`: a single
 // solve, a station in a wind field, a polar or a flight, all through
-// server::run_case), a wind-field document sampled from the built-in
+// contract::run_case), a wind-field document sampled from the built-in
 // microburst (`windfield`), the embedded schemas (`schema`), and the HTTP
-// service (`serve`, built from server/service/ when it is there).
+// service (`serve`).
 //
 // Exit codes of `solve`: 0 a result was printed (also when the iteration did
 // not converge, or some rows of a sweep failed: see "converged", "status" and
@@ -24,15 +24,13 @@
 
 #include "contract/assets.hpp"
 #include "contract/case_json.hpp"
-
-#if defined(SHEARFOIL_HAVE_SERVICE) && __has_include("service/service.hpp")
+#include "contract/result_json.hpp"
+#include "contract/run_case.hpp"
 #include "service/service.hpp"
-#define SHEARFOIL_SERVE_AVAILABLE 1
-#endif
 
 namespace {
 
-namespace server = shearfoil::server;
+namespace contract = shearfoil::contract;
 namespace solver = shearfoil::solver;
 using json = nlohmann::json;
 
@@ -159,22 +157,22 @@ int cmd_solve(const std::vector<std::string>& args) {
     return 2;
   }
 
-  server::parsed_case parsed = server::parse_case(document);
+  contract::parsed_case parsed = contract::parse_case(document);
   if (!parsed.errors.empty()) {
-    error_line("invalid case: " + server::summarize(parsed.errors));
+    error_line("invalid case: " + contract::summarize(parsed.errors));
     return 2;
   }
-  const bool sweep = parsed.kind == server::case_kind::polar || parsed.kind == server::case_kind::flight;
+  const bool sweep = parsed.kind == contract::case_kind::polar || parsed.kind == contract::case_kind::flight;
   if (table && !sweep) {
     error_line("solve: --table and --csv need a sweep case (\"sweep\": polar or flight); this is a " +
-               std::string(server::to_string(parsed.kind)) + " case");
+               std::string(contract::to_string(parsed.kind)) + " case");
     return 2;
   }
 
-  const server::run_outcome outcome = server::run_case(parsed);
+  const contract::run_outcome outcome = contract::run_case(parsed);
   auto print = [&] {
     if (csv) {
-      const std::string text = server::table_to_csv(outcome.result.value("table", json::object()));
+      const std::string text = contract::table_to_csv(outcome.result.value("table", json::object()));
       std::fwrite(text.data(), 1, text.size(), stdout);
       std::fflush(stdout);
     } else if (table) {
@@ -415,7 +413,7 @@ int cmd_schema(const std::vector<std::string>& args) {
     error_line("schema: expected 'case' or 'result' (usage: shearfoil schema case|result)");
     return 2;
   }
-  auto text = server::find_asset("schema/" + args[0] + ".schema.json");
+  auto text = contract::find_asset("schema/" + args[0] + ".schema.json");
   if (!text) {
     error_line("schema: " + args[0] + " schema not embedded in this build");
     return 1;
@@ -436,7 +434,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 2, argv + argc);
 
   if (command == "--version" || command == "version") {
-    std::cout << "shearfoil " << server::version() << "\n";
+    std::cout << "shearfoil " << contract::version() << "\n";
     return 0;
   }
   if (command == "--help" || command == "-h" || command == "help") {
@@ -447,15 +445,8 @@ int main(int argc, char** argv) {
     if (command == "solve") return cmd_solve(args);
     if (command == "schema") return cmd_schema(args);
     if (command == "windfield") return cmd_windfield(args);
-    if (command == "serve") {
-#if defined(SHEARFOIL_SERVE_AVAILABLE)
-      // The service takes the arguments that follow the word "serve".
-      return shearfoil::server::run_service(argc - 2, argv + 2);
-#else
-      error_line("serve: not built");
-      return 2;
-#endif
-    }
+    // The service takes the arguments that follow the word "serve".
+    if (command == "serve") return shearfoil::server::run_service(argc - 2, argv + 2);
   } catch (const std::exception& e) {
     error_line(std::string("internal error: ") + e.what());
     return 1;

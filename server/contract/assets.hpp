@@ -4,10 +4,10 @@
 #include <optional>
 #include <string_view>
 
-namespace shearfoil::server {
+namespace shearfoil::contract {
 struct asset {
   std::string_view path;
   std::string_view data;
 };
 std::optional<std::string_view> find_asset(std::string_view path);
-}  // namespace shearfoil::server
+}  // namespace shearfoil::contract

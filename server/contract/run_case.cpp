@@ -27,9 +27,11 @@
 #include <utility>
 #include <vector>
 
-#include "contract/case_json.hpp"
+#include "contract/run_case.hpp"
 
-namespace shearfoil::server {
+#include "contract/result_json.hpp"
+
+namespace shearfoil::contract {
 namespace {
 
 using json = nlohmann::json;
@@ -120,7 +122,7 @@ run_outcome run_single(const parsed_case& c, const run_control& control) {
       if (control.progress) control.progress(iteration, 0);
     };
   sc.cancel = control.cancel;
-  const solver::solve_result r = solver::solve(*c.value, sc);
+  const solver::solve_result r = control.solve ? control.solve(*c.value, sc) : solver::solve(*c.value, sc);
   run_outcome out;
   out.result = result_to_json(r, c.normalized);
   out.status = r.status;
@@ -458,4 +460,4 @@ std::string table_to_csv(const json& table) {
   return out;
 }
 
-}  // namespace shearfoil::server
+}  // namespace shearfoil::contract

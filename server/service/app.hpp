@@ -1,5 +1,5 @@
 // The service assembled: job store + workers + HTTP server, with the start-up
-// recovery and the graceful shutdown of issue 3. run_service() drives one from
+// recovery and the graceful shutdown. run_service() drives one from
 // the command line; tests start one in-process on an ephemeral port.
 //
 // Start: take an exclusive lock on the database file (one server per file, so

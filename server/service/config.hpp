@@ -33,7 +33,7 @@ struct service_config {
   // Not flags: tuning that tests may change.
   int keep_alive_seconds = 2;
   int max_batch = 1000;
-  std::size_t max_windfield_body = 16u << 20;  // POST /v1/windfields (issue 4: 16 MiB)
+  std::size_t max_windfield_body = 16u << 20;  // POST /v1/windfields: 16 MiB (a 250000-node grid is ~10 MB of JSON)
   int max_attempts = 3;
   int busy_timeout_ms = 5000;  // SQLite busy_timeout: waiting on another process's write lock
   double lease_seconds = 30.0;

@@ -1,6 +1,7 @@
-// The HTTP routes of the service (issues 3 and 4), installed on a cpp-httplib
-// server: jobs and their results, Cp, sweep tables and plots, stored wind
-// fields (schema/openapi.yaml documents every route).
+// The HTTP API of the service, installed on a cpp-httplib server: jobs and
+// their results, Cp, sweep tables and plots, stored wind fields
+// (schema/openapi.yaml documents every route; http_routes.hpp holds the
+// route table).
 //
 // Routing is done here rather than by httplib's per-method tables, so that a
 // known path with the wrong method answers 405 with an Allow header and an

@@ -1,4 +1,4 @@
-// `shearfoil serve`: the HTTP job service (issue 3). main.cpp hands it the
+// `shearfoil serve`: the HTTP job service. main.cpp hands it the
 // arguments that follow the word "serve".
 #pragma once
 

@@ -1,4 +1,4 @@
-// Line plots of sweep tables as SVG (GET /v1/jobs/{id}/plot.svg, issue 4):
+// Line plots of sweep tables as SVG (GET /v1/jobs/{id}/plot.svg):
 // a flight as Cl' and Cm_le' against x, one curve per altitude, dashed curves
 // for the uniform-centre-wind comparison (the seed's Figs. 5.16-5.18); a polar
 // as Cl and Cm_le against alpha. Panels are stacked and share the x range;

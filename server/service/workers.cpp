@@ -6,12 +6,18 @@
 #include <exception>
 #include <nlohmann/json.hpp>
 
-#include "contract/case_json.hpp"
 #include "service/logging.hpp"
-#include "service/windfields.hpp"
+#include "service/stored_wind_fields.hpp"
 #include "shearfoil/solver.hpp"
 
 namespace shearfoil::server {
+
+using contract::case_kind;
+using contract::parse_case;
+using contract::parsed_case;
+using contract::run_case;
+using contract::run_control;
+using contract::run_outcome;
 
 namespace {
 
@@ -19,11 +25,6 @@ using clock_type = std::chrono::steady_clock;
 
 double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
-}
-
-result_summary summarize(const solver::solve_result& r) {
-  auto finite = [](double v) { return std::isfinite(v) ? v : 0.0; };
-  return {finite(r.cl), finite(r.cd), finite(r.cm_le), finite(r.cm_c4), r.converged, r.iterations};
 }
 
 bool is_sweep(case_kind k) { return k == case_kind::polar || k == case_kind::flight; }
@@ -246,6 +247,54 @@ void worker_pool::run(slot& s) {
   s.exited = true;
 }
 
+namespace {
+
+// Progress of one job, written to the database at most every `interval`:
+// the iteration and residual of a single solve, stations or angles of a
+// sweep. Progress is advisory: a failed write is logged and dropped.
+class progress_recorder {
+ public:
+  progress_recorder(job_store& store, std::int64_t job, const std::string& owner, std::chrono::milliseconds interval,
+                    const char* unit)
+      : store_(store), job_(job), owner_(owner), interval_(interval), unit_(unit) {}
+
+  void iteration(int iteration, double residual) {
+    if (!due()) return;
+    try {
+      store_.record_progress(job_, owner_, iteration, std::isfinite(residual) ? residual : -1.0);
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::debug, "progress not recorded", {{"job", job_}, {"error", e.what()}});
+    }
+  }
+
+  void sweep(int done, int total) {
+    if (!due() && done != 0) return;
+    try {
+      store_.record_sweep_progress(job_, owner_, sweep_progress{done, total, unit_});
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::debug, "progress not recorded", {{"job", job_}, {"error", e.what()}});
+    }
+  }
+
+ private:
+  bool due() {
+    auto now = clock_type::now();
+    if (now - last_ < interval_) return false;
+    last_ = now;
+    return true;
+  }
+
+  job_store& store_;
+  std::int64_t job_;
+  const std::string& owner_;
+  std::chrono::milliseconds interval_;
+  const char* unit_;
+  clock_type::time_point last_ = clock_type::now() - std::chrono::hours(1);
+};
+
+}  // namespace
+
+// One claimed job: marks the slot busy, then case -> run_case -> outcome.
 void worker_pool::execute(slot& s, const claimed_job& job) {
   s.cancel = false;
   s.interrupted = false;
@@ -254,147 +303,63 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
     s.job = job.id;
   }
   metrics_.add_workers_busy(1);
-  const auto t0 = clock_type::now();
-  const std::string& owner = s.owner;
+  const job_run run{s, job, clock_type::now()};
 
-  auto finish_failed = [&](const std::string& reason) {
-    log_event(spdlog::level::info, "job failed", {{"job", job.id}, {"error", reason}});
-    persist("fail", [&] { return store_.fail(job.id, owner, reason); });
-    metrics_.observe_solve("failed", seconds_since(t0));
-    if (finished_) finished_(job.id);
-  };
+  std::optional<parsed_case> parsed = case_of(run);
+  if (!parsed) return;
 
-  // The stored case was validated when it was submitted; parse it again to get
-  // the solver's types (and to refuse a row that was edited by hand).
-  parsed_case parsed;
-  if (auto ready = take_prepared(job.id)) {
-    parsed = std::move(*ready);
-  } else {
-    try {
-      parsed = parse_case(nlohmann::json::parse(job.case_json), store_resolver(store_));
-    } catch (const nlohmann::json::exception& e) {
-      finish_failed(std::string("stored case is not valid JSON: ") + e.what());
-      return;
-    }  // a store_error while resolving a wind field leaves the job to its lease (run() logs it)
-  }
-  if (!parsed.value) {
-    std::string reason = "stored case is not valid";
-    if (!parsed.errors.empty()) reason += ": " + parsed.errors[0].pointer + " " + parsed.errors[0].message;
-    finish_failed(reason);
-    return;
-  }
-
-  // Progress goes to the database at most every progress_interval_ms: the
-  // iteration and residual of a single solve, stations or angles of a sweep.
-  auto last_progress = clock_type::now() - std::chrono::hours(1);
-  const auto interval = std::chrono::milliseconds(options_.progress_interval_ms);
-  auto due = [&] {
-    auto now = clock_type::now();
-    if (now - last_progress < interval) return false;
-    last_progress = now;
-    return true;
-  };
-  auto record_iteration = [&](int iteration, double residual) {
-    if (!due()) return;
-    try {
-      store_.record_progress(job.id, owner, iteration, std::isfinite(residual) ? residual : -1.0);
-    } catch (const std::exception& e) {
-      // Progress is advisory: losing one update is not worth failing the job.
-      log_event(spdlog::level::debug, "progress not recorded", {{"job", job.id}, {"error", e.what()}});
-    }
-  };
-  const char* unit = parsed.kind == case_kind::flight ? "stations" : "angles";
-  auto record_sweep = [&](int done, int total) {
-    if (!due() && done != 0) return;
-    try {
-      store_.record_sweep_progress(job.id, owner, sweep_progress{done, total, unit});
-    } catch (const std::exception& e) {
-      log_event(spdlog::level::debug, "progress not recorded", {{"job", job.id}, {"error", e.what()}});
-    }
-  };
-
-  auto finish_canceled = [&](const std::optional<std::string>& partial, const result_summary& summary) {
-    const double seconds = seconds_since(t0);
-    if (s.interrupted) {
-      persist("release", [&] { return store_.release(job.id, owner); });
-      log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", job.id}});
-      return;
-    }
-    persist("cancel", [&] { return store_.finish_canceled(job.id, owner, partial, summary); });
-    metrics_.observe_solve("canceled", seconds);
-    log_event(spdlog::level::info, "job canceled", {{"job", job.id}});
-    if (finished_) finished_(job.id);
-  };
-  auto finish_succeeded = [&](const std::string& text, const result_summary& summary) {
-    const double seconds = seconds_since(t0);
-    bool ok = persist("complete", [&] { return store_.complete(job.id, owner, text, summary, seconds * 1000.0); });
-    if (!ok) log_event(spdlog::level::warn, "job was taken from this worker; result discarded", {{"job", job.id}});
-    metrics_.observe_solve(summary.converged ? "succeeded" : "succeeded_not_converged", seconds);
-    if (log_enabled(spdlog::level::debug))
-      log_event(spdlog::level::debug, "job succeeded",
-                {{"job", job.id}, {"solve_ms", seconds * 1000.0}, {"converged", summary.converged}});
-    if (finished_) finished_(job.id);
-  };
-
-  // The test seam replaces solver::solve for single cases; everything else
-  // goes through the contract's run_case, as `shearfoil solve` does.
-  if (options_.solve && parsed.kind == case_kind::single) {
-    solver::solve_control control;
-    control.cancel = &s.cancel;
-    control.progress = record_iteration;
-    solver::solve_result result;
-    try {
-      result = options_.solve(*parsed.value, control);
-    } catch (const std::exception& e) {
-      finish_failed(std::string("solver raised an exception: ") + e.what());
-      return;
-    } catch (...) {
-      finish_failed("solver raised an unknown exception");
-      return;
-    }
-    switch (result.status) {
-      case solver::solve_status::ok:
-      case solver::solve_status::not_converged: {
-        std::string text;
-        try {
-          text = result_to_json(result, parsed.normalized).dump();
-        } catch (const std::exception& e) {
-          finish_failed(std::string("result could not be serialised: ") + e.what());
-          return;
-        }
-        finish_succeeded(text, summarize(result));
-        return;
-      }
-      case solver::solve_status::canceled: finish_canceled(std::nullopt, {}); return;
-      default: {
-        std::string reason = solver::to_string(result.status);
-        if (!result.message.empty()) reason += ": " + result.message;
-        finish_failed(reason);
-        return;
-      }
-    }
-  }
-
+  progress_recorder progress(store_, job.id, s.owner, std::chrono::milliseconds(options_.progress_interval_ms),
+                             parsed->kind == case_kind::flight ? "stations" : "angles");
   run_control control;
   control.cancel = &s.cancel;
-  if (is_sweep(parsed.kind)) control.progress = record_sweep;
-  else control.iteration = record_iteration;
+  control.solve = options_.solve;
+  if (is_sweep(parsed->kind)) control.progress = [&](int done, int total) { progress.sweep(done, total); };
+  else control.iteration = [&](int iteration, double residual) { progress.iteration(iteration, residual); };
+
   run_outcome out;
   try {
-    out = run_case(parsed, control);
+    out = run_case(*parsed, control);
   } catch (const std::exception& e) {
-    finish_failed(std::string("solver raised an exception: ") + e.what());
+    finish_failed(run, std::string("solver raised an exception: ") + e.what());
     return;
   } catch (...) {
-    finish_failed("solver raised an unknown exception");
+    finish_failed(run, "solver raised an unknown exception");
     return;
   }
+  record_outcome(run, parsed->kind, out);
+}
+
+// The stored case was validated when it was submitted; parse it again to get
+// the solver's types (and to refuse a row that was edited by hand), unless
+// the HTTP layer handed over its parsed form. Nullopt when the job failed.
+std::optional<parsed_case> worker_pool::case_of(const job_run& run) {
+  std::optional<parsed_case> parsed = take_prepared(run.job.id);
+  if (!parsed) {
+    try {
+      parsed = parse_case(nlohmann::json::parse(run.job.case_json), store_resolver(store_));
+    } catch (const nlohmann::json::exception& e) {
+      finish_failed(run, std::string("stored case is not valid JSON: ") + e.what());
+      return std::nullopt;
+    }  // a store_error while resolving a wind field leaves the job to its lease (run() logs it)
+  }
+  if (!parsed->value) {
+    std::string reason = "stored case is not valid";
+    if (!parsed->errors.empty()) reason += ": " + parsed->errors[0].pointer + " " + parsed->errors[0].message;
+    finish_failed(run, reason);
+    return std::nullopt;
+  }
+  return parsed;
+}
+
+// Writes what run_case produced: the result (ok, not converged), the rows a
+// canceled sweep finished, or the failure's reason.
+void worker_pool::record_outcome(const job_run& run, case_kind kind, const run_outcome& out) {
   auto serialise = [&](std::string& text) {
     try {
       text = out.result.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
       return true;
     } catch (const std::exception& e) {
-      finish_failed(std::string("result could not be serialised: ") + e.what());
+      finish_failed(run, std::string("result could not be serialised: ") + e.what());
       return false;
     }
   };
@@ -403,27 +368,61 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
     case solver::solve_status::not_converged: {
       std::string text;
       if (!serialise(text)) return;
-      finish_succeeded(text, summarize(out, parsed.kind));
+      finish_succeeded(run, text, summarize(out, kind));
       return;
     }
     case solver::solve_status::canceled: {
       // A sweep keeps the rows it finished; a single solve has nothing to keep.
       std::optional<std::string> partial;
-      if (is_sweep(parsed.kind) && out.result.is_object() && out.result.contains("table")) {
+      if (is_sweep(kind) && out.result.is_object() && out.result.contains("table")) {
         std::string text;
         if (!serialise(text)) return;
         partial = std::move(text);
       }
-      finish_canceled(partial, summarize(out, parsed.kind));
+      finish_canceled(run, partial, summarize(out, kind));
       return;
     }
     default: {
       std::string reason = solver::to_string(out.status);
       if (!out.message.empty()) reason += ": " + out.message;
-      finish_failed(reason);
+      finish_failed(run, reason);
       return;
     }
   }
+}
+
+void worker_pool::finish_failed(const job_run& run, const std::string& reason) {
+  log_event(spdlog::level::info, "job failed", {{"job", run.job.id}, {"error", reason}});
+  persist("fail", [&] { return store_.fail(run.job.id, run.s.owner, reason); });
+  metrics_.observe_solve("failed", seconds_since(run.started));
+  if (finished_) finished_(run.job.id);
+}
+
+// A canceled job, or one interrupted by shutdown, which goes back to the queue.
+void worker_pool::finish_canceled(const job_run& run, const std::optional<std::string>& partial,
+                                  const result_summary& summary) {
+  const double seconds = seconds_since(run.started);
+  if (run.s.interrupted) {
+    persist("release", [&] { return store_.release(run.job.id, run.s.owner); });
+    log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", run.job.id}});
+    return;
+  }
+  persist("cancel", [&] { return store_.finish_canceled(run.job.id, run.s.owner, partial, summary); });
+  metrics_.observe_solve("canceled", seconds);
+  log_event(spdlog::level::info, "job canceled", {{"job", run.job.id}});
+  if (finished_) finished_(run.job.id);
+}
+
+void worker_pool::finish_succeeded(const job_run& run, const std::string& text, const result_summary& summary) {
+  const double seconds = seconds_since(run.started);
+  bool ok = persist("complete",
+                    [&] { return store_.complete(run.job.id, run.s.owner, text, summary, seconds * 1000.0); });
+  if (!ok) log_event(spdlog::level::warn, "job was taken from this worker; result discarded", {{"job", run.job.id}});
+  metrics_.observe_solve(summary.converged ? "succeeded" : "succeeded_not_converged", seconds);
+  if (log_enabled(spdlog::level::debug))
+    log_event(spdlog::level::debug, "job succeeded",
+              {{"job", run.job.id}, {"solve_ms", seconds * 1000.0}, {"converged", summary.converged}});
+  if (finished_) finished_(run.job.id);
 }
 
 void worker_pool::supervise() {

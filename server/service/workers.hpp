@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "contract/case_json.hpp"
+#include "contract/run_case.hpp"
 #include "service/job_store.hpp"
 #include "service/metrics.hpp"
 #include "shearfoil/solver/solve.hpp"
@@ -47,9 +48,9 @@ struct worker_options {
   int max_attempts = 3;
   bool checkpoint = false;  // the supervisor checkpoints the WAL (store without auto_checkpoint)
   std::string owner_prefix;  // unique per process; worker i owns "<prefix>/w<i>"
-  // Test seam: the solve to run for single cases (default: run_case, which
-  // calls solver::solve), so tests can make it throw, hang until canceled, or
-  // report progress at will. Other kinds always go through run_case.
+  // Test seam: the solve run_case runs for single cases (empty: solver::solve),
+  // so tests can make it throw, hang until canceled, or report progress at
+  // will. Every job, faked or not, goes through the one path of run_case.
   std::function<solver::solve_result(const solver::solve_case&, const solver::solve_control&)> solve;
 };
 
@@ -69,7 +70,7 @@ class worker_pool {
   // Hands the parsed form of a just-submitted job to the worker that will run
   // it, sparing it a second schema validation; bounded (oldest dropped), and
   // only an optimisation: a job without one is parsed from the database.
-  void remember(std::int64_t id, parsed_case parsed, std::size_t text_size);
+  void remember(std::int64_t id, contract::parsed_case parsed, std::size_t text_size);
   void forget(std::int64_t id);
   void on_finished(job_finished_callback cb) { finished_ = std::move(cb); }
 
@@ -94,8 +95,19 @@ class worker_pool {
     std::string owner;
     std::atomic<bool> exited{false};
   };
+  // One claimed job on one worker, and the steps of running it.
+  struct job_run {
+    slot& s;
+    const claimed_job& job;
+    std::chrono::steady_clock::time_point started;
+  };
   void run(slot& s);
   void execute(slot& s, const claimed_job& job);
+  std::optional<contract::parsed_case> case_of(const job_run& run);
+  void record_outcome(const job_run& run, contract::case_kind kind, const contract::run_outcome& out);
+  void finish_failed(const job_run& run, const std::string& reason);
+  void finish_canceled(const job_run& run, const std::optional<std::string>& partial, const result_summary& summary);
+  void finish_succeeded(const job_run& run, const std::string& text, const result_summary& summary);
   void supervise();
   // Retries a store write until it succeeds, the pool is told to stop, or it
   // has failed for about a minute.
@@ -115,10 +127,10 @@ class worker_pool {
   std::atomic<bool> stopping_{false};
   std::uint64_t notifications_ = 0;  // guarded by mutex_
   struct prepared {
-    parsed_case parsed;
+    contract::parsed_case parsed;
     std::size_t cost;
   };
-  std::optional<parsed_case> take_prepared(std::int64_t id);
+  std::optional<contract::parsed_case> take_prepared(std::int64_t id);
   std::mutex prepared_mutex_;
   std::map<std::int64_t, prepared> prepared_;
   std::size_t prepared_cost_ = 0;

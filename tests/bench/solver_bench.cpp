@@ -1,13 +1,13 @@
-// Solver benchmarks: the issue's speed targets and scaling.
+// Solver benchmarks: the solver's speed targets and scaling.
 //   BM_UniformFullSolve/100      uniform flow, 100 panels, whole solve()   (target <= 1 ms)
 //   BM_AppendixE                 Gaussian jet of Appendix E, 41 x 41, to convergence (target <= 50 ms)
 //   BM_UniformPanels/N           N = 50 .. 800
 //   BM_JetGrid/G                 G = 21 .. 161 (100 panels)
 //   BM_JetPanels/N               N = 50 .. 800 (41 x 41)
-//   BM_Polar100                  100 angles, uniform flow, 100 panels (issue 4 target <= 20 ms)
+//   BM_Polar100                  100 angles, uniform flow, 100 panels (target <= 20 ms)
 //   BM_Crossing10x4              built-in microburst, 10 stations x 4 altitudes, rotational
 //                                station solves on the 50-chord square, 41 x 41, 100 panels
-//                                (issue 4 target <= 2 s end to end)
+//                                (target <= 2 s end to end)
 //   BM_Crossing10x4Uniform       the same with the uniform-centre-wind model (Fig. 5.18)
 #include <benchmark/benchmark.h>
 
@@ -70,7 +70,7 @@ static void BM_Polar100(benchmark::State& state) {
 }
 BENCHMARK(BM_Polar100)->Unit(benchmark::kMillisecond);
 
-// Issue 4's crossing: V_air 100 m/s, altitudes 250/750/1250/1750 ft, 10
+// The reference crossing: V_air 100 m/s, altitudes 250/750/1250/1750 ft, 10
 // stations across the downburst, alpha 5 deg.
 static void crossing(benchmark::State& state, station_model model) {
   crossing_options o;

@@ -9,21 +9,21 @@
 #include <string>
 #include <vector>
 
-#include "contract/case_json.hpp"
+#include "contract/schema_check.hpp"
 
 namespace shearfoil::contract_test {
 
 using json = nlohmann::json;
 
 // The errors on one line, for failure messages.
-inline std::string describe(const std::vector<server::field_error>& errors) {
+inline std::string describe(const std::vector<contract::field_error>& errors) {
   std::string out;
   for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
   return out;
 }
 
 // Exactly one error, at `pointer`, whose message contains `rule`.
-inline void expect_one_error(const std::vector<server::field_error>& errors, const std::string& pointer,
+inline void expect_one_error(const std::vector<contract::field_error>& errors, const std::string& pointer,
                              const std::string& rule) {
   ASSERT_EQ(errors.size(), 1u) << describe(errors);
   EXPECT_EQ(errors[0].pointer, pointer) << describe(errors);

@@ -18,9 +18,13 @@
 #include <numbers>
 #include <sstream>
 
-#include "contract/cases.hpp"
 #include "contract/assets.hpp"
 #include "contract/case_json.hpp"
+#include "contract/cases.hpp"
+#include "contract/result_json.hpp"
+#include "contract/run_case.hpp"
+#include "contract/schema_check.hpp"
+#include "contract/wind_field.hpp"
 
 #ifndef SHEARFOIL_EXE
 #error "SHEARFOIL_EXE must name the shearfoil executable"
@@ -96,7 +100,7 @@ bool one_line(const std::string& s) {
   return !s.empty() && s.back() == '\n' && s.find('\n') == s.size() - 1;
 }
 
-std::string describe(const std::vector<server::field_error>& errors) {
+std::string describe(const std::vector<contract::field_error>& errors) {
   std::string out;
   for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
   return out;
@@ -105,7 +109,7 @@ std::string describe(const std::vector<server::field_error>& errors) {
 // The result printed on stdout: one JSON document, valid against the schema.
 json parse_result(const run_result& r) {
   json j = json::parse(r.out);  // throws (fails the test) if not JSON
-  auto errors = server::check_against_schema("schema/result.schema.json", j);
+  auto errors = contract::check_against_schema("schema/result.schema.json", j);
   EXPECT_TRUE(errors.empty()) << describe(errors);
   return j;
 }
@@ -119,7 +123,7 @@ json parse_result(const run_result& r) {
 TEST_F(Cli, Version) {
   auto r = run("--version");
   EXPECT_EQ(r.code, 0);
-  EXPECT_EQ(r.out, "shearfoil " + std::string(server::version()) + "\n");
+  EXPECT_EQ(r.out, "shearfoil " + std::string(contract::version()) + "\n");
 }
 
 TEST_F(Cli, Help) {
@@ -144,7 +148,7 @@ TEST_F(Cli, SchemaPrintsTheEmbeddedSchemas) {
   for (const char* which : {"case", "result"}) {
     auto r = run(std::string("schema ") + which);
     EXPECT_EQ(r.code, 0);
-    auto asset = server::find_asset(std::string("schema/") + which + ".schema.json");
+    auto asset = contract::find_asset(std::string("schema/") + which + ".schema.json");
     ASSERT_TRUE(asset);
     EXPECT_EQ(json::parse(r.out), json::parse(*asset));
   }
@@ -261,7 +265,7 @@ TEST_F(Cli, UniformNaca0012AtZeroHasNoLift) {
   EXPECT_LT(std::abs(j["cl"].get<double>()), 1e-3);
   EXPECT_EQ(j["status"], "ok");
   EXPECT_TRUE(j["converged"].get<bool>());
-  EXPECT_EQ(j["case"], server::parse_case(c).normalized);
+  EXPECT_EQ(j["case"], contract::parse_case(c).normalized);
   EXPECT_EQ(j["panels"]["x"].size(), 100u);
   EXPECT_EQ(j["panels"]["nodes_x"].size(), 101u);
   EXPECT_FALSE(j.contains("field"));
@@ -356,7 +360,7 @@ TEST_F(Cli, SolverFailureExitsThreeWithTheResult) {
   EXPECT_THAT(j["status"].get<std::string>(), ::testing::AnyOf("bad_geometry", "singular"));
 }
 
-// ---------------------------------------------------------------- wind fields and sweeps (issue 4)
+// ---------------------------------------------------------------- wind fields and sweeps
 
 TEST_F(Cli, WindFieldCasesThatNeedTheService) {
   json stored = json::parse(R"({"airfoil": {"type": "joukowski"},
@@ -400,7 +404,7 @@ TEST_F(Cli, PolarPrintsASweepResultAndItsTable) {
   EXPECT_EQ(json::parse(r.out), j["table"]);
   r = solve(polar, "--csv");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, server::table_to_csv(j["table"]));
+  EXPECT_EQ(r.out, contract::table_to_csv(j["table"]));
   EXPECT_THAT(r.out, StartsWith("alpha_deg,cl,cd,cm_le,cm_c4,converged,iterations,status,message\r\n-2,"));
 
   r = solve(minimal_case(), "--table");
@@ -428,7 +432,7 @@ TEST_F(Cli, WindfieldDocumentReproducesTheMicroburst) {
   auto r = run("windfield --length ft --speed kt --nx 9 --nz 5 --x-min -2000 --x-max 2000 --z-min 0 --z-max 1000 "
                "--radius 3000 --max-outflow 20 --max-outflow-altitude 200 --outflow-depth 700 --x-center 100");
   ASSERT_EQ(r.code, 0) << r.err;
-  auto p = server::parse_windfield(json::parse(r.out));
+  auto p = contract::parse_windfield(json::parse(r.out));
   ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
   const json& d = p.normalized;
   EXPECT_EQ(d["units"], json::parse(R"({"length": "ft", "speed": "kt"})"));
@@ -452,7 +456,7 @@ TEST_F(Cli, WindfieldDocumentReproducesTheMicroburst) {
       EXPECT_NEAR(d["w"][k].get<double>(), w.w / kt, 1e-12 * (1 + std::abs(w.w / kt))) << i << "," << j;
     }
   // Through the solver's grid (SI) the winds are the microburst's at the nodes.
-  const solver::gridded_wind g = server::gridded_wind_from_document(d);
+  const solver::gridded_wind g = contract::gridded_wind_from_document(d);
   const solver::earth_wind at = g.at(g.x0 + 3 * g.dx, g.z0 + 2 * g.dz);
   const solver::earth_wind exact = m.at((-2000 + 1500) * ft, 500 * ft);
   EXPECT_NEAR(at.u, exact.u, 1e-12);
@@ -463,7 +467,7 @@ TEST_F(Cli, WindfieldDocumentReproducesTheMicroburst) {
                "--z-max 1000 --radius 3000 --max-outflow 20 --max-outflow-altitude 200 --outflow-depth 700 "
                "--x-center 100");
   ASSERT_EQ(c.code, 0) << c.err;
-  auto q = server::windfield_from_csv(c.out, "ft", "kt", d["name"].get<std::string>());
+  auto q = contract::windfield_from_csv(c.out, "ft", "kt", d["name"].get<std::string>());
   ASSERT_TRUE(q.errors.empty()) << describe(q.errors);
   EXPECT_EQ(q.normalized, d);
 
@@ -471,7 +475,7 @@ TEST_F(Cli, WindfieldDocumentReproducesTheMicroburst) {
   auto o = run("windfield --onset --nx 3 --nz 3");
   ASSERT_EQ(o.code, 0) << o.err;
   json doc = {{"airfoil", {{"type", "joukowski"}}}, {"onset", json::parse(o.out)}};
-  auto pc = server::parse_case(doc);
+  auto pc = contract::parse_case(doc);
   EXPECT_TRUE(pc.errors.empty()) << describe(pc.errors);
 }
 
@@ -528,13 +532,13 @@ TEST_F(Cli, ShippedExamples) {
   }
   // The sample files: the JSON and CSV forms are one grid, 49 x 17 in ft and kt.
   const std::string json_text = slurp(examples / "fields" / "microburst-sample.json");
-  auto a = server::parse_windfield(json::parse(json_text));
+  auto a = contract::parse_windfield(json::parse(json_text));
   ASSERT_TRUE(a.errors.empty()) << describe(a.errors);
   EXPECT_EQ(a.normalized["nx"], 49);
   EXPECT_EQ(a.normalized["nz"], 17);
   EXPECT_EQ(a.normalized["x0"], -6000.0);
   EXPECT_EQ(a.normalized["units"]["speed"], "kt");
-  auto b = server::windfield_from_csv(slurp(examples / "fields" / "microburst-sample.csv"), "ft", "kt",
+  auto b = contract::windfield_from_csv(slurp(examples / "fields" / "microburst-sample.csv"), "ft", "kt",
                                       a.normalized["name"].get<std::string>());
   ASSERT_TRUE(b.errors.empty()) << describe(b.errors);
   EXPECT_EQ(b.normalized, a.normalized);

@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "contract/cases.hpp"
-#include "contract/case_json.hpp"
+#include "contract/dat_file.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
-using server::parse_dat;
+using contract::parse_dat;
 using ::testing::HasSubstr;
 
 TEST(Dat, SeligWithName) {

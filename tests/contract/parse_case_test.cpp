@@ -8,14 +8,15 @@
 #include <thread>
 #include <variant>
 
-#include "contract/cases.hpp"
 #include "contract/case_json.hpp"
+#include "contract/cases.hpp"
+#include "contract/schema_check.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
-using server::field_error;
-using server::parse_case;
+using contract::field_error;
+using contract::parse_case;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -90,7 +91,7 @@ TEST(ParseCase, NormalizedCaseIsAFixedPoint) {
   for (const auto& doc : valid_cases()) {
     auto p = parse_case(doc);
     ASSERT_TRUE(p.value) << describe(p.errors);
-    EXPECT_TRUE(server::check_against_schema("schema/case.schema.json", p.normalized).empty());
+    EXPECT_TRUE(contract::check_against_schema("schema/case.schema.json", p.normalized).empty());
     auto again = parse_case(p.normalized);
     ASSERT_TRUE(again.value) << p.normalized.dump() << " -> " << describe(again.errors);
     EXPECT_EQ(again.normalized, p.normalized);
@@ -234,7 +235,7 @@ TEST(ParseCase, JoukowskiMustEncloseTheOrigin) {
   expect_one_error(parse_case(doc).errors, "/airfoil/radius", "> 0");
 }
 
-// ---------------------------------------------------------------- bad input, by class (issue 2)
+// ---------------------------------------------------------------- bad input, by class
 
 TEST(ParseCaseBadInput, UnknownType) {
   expect_one_error(errors_with({{"airfoil", {{"type", "naca5"}}}}), "/airfoil/type",
@@ -388,13 +389,13 @@ TEST(ParseCaseBadInput, PointersAreEscapedAndMessagesOneLine) {
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].message.find('\n'), std::string::npos);
   EXPECT_THAT(e[0].message, HasSubstr("bad\\u000akey"));
-  EXPECT_EQ(server::summarize(e).find('\n'), std::string::npos);
+  EXPECT_EQ(contract::summarize(e).find('\n'), std::string::npos);
 }
 
 TEST(ParseCase, Summarize) {
-  EXPECT_EQ(server::summarize({}), "");
-  EXPECT_EQ(server::summarize({{"/panels", "must be even"}}), "/panels: must be even");
-  EXPECT_EQ(server::summarize({{"", "must be an object"}, {"/x", "y"}, {"/z", "w"}}),
+  EXPECT_EQ(contract::summarize({}), "");
+  EXPECT_EQ(contract::summarize({{"/panels", "must be even"}}), "/panels: must be even");
+  EXPECT_EQ(contract::summarize({{"", "must be an object"}, {"/x", "y"}, {"/z", "w"}}),
             "(root): must be an object (and 2 more)");
 }
 

@@ -5,8 +5,9 @@
 
 #include <random>
 
-#include "contract/cases.hpp"
 #include "contract/case_json.hpp"
+#include "contract/cases.hpp"
+#include "contract/schema_check.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
@@ -143,13 +144,13 @@ TEST(ParseCaseProperty, MutatedDocumentsNeverCrashAndAcceptedOnesAreSolvable) {
   int accepted = 0, rejected = 0;
   for (int i = 0; i < 2000; ++i) {
     const json doc = m.mutate(bases[static_cast<std::size_t>(i) % bases.size()]);
-    server::parsed_case p;
-    ASSERT_NO_THROW(p = server::parse_case(doc)) << doc.dump();
+    contract::parsed_case p;
+    ASSERT_NO_THROW(p = contract::parse_case(doc)) << doc.dump();
     if (p.errors.empty()) {
       ++accepted;
       ASSERT_TRUE(p.value.has_value()) << doc.dump();
       EXPECT_EQ(solver::validate(*p.value), "") << doc.dump();
-      auto again = server::parse_case(p.normalized);
+      auto again = contract::parse_case(p.normalized);
       EXPECT_TRUE(again.errors.empty()) << p.normalized.dump();
       EXPECT_EQ(again.normalized, p.normalized) << doc.dump();
     } else {
@@ -164,7 +165,7 @@ TEST(ParseCaseProperty, MutatedDocumentsNeverCrashAndAcceptedOnesAreSolvable) {
         bool located = doc.contains(ptr) || ptr.empty() || doc.contains(ptr.parent_pointer());
         EXPECT_TRUE(located) << e.pointer << " in " << doc.dump();
       }
-      EXPECT_EQ(server::summarize(p.errors).find('\n'), std::string::npos);
+      EXPECT_EQ(contract::summarize(p.errors).find('\n'), std::string::npos);
     }
   }
   // The mutations should exercise both outcomes substantially.

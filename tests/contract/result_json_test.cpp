@@ -6,15 +6,18 @@
 #include <cmath>
 #include <limits>
 
-#include "contract/cases.hpp"
 #include "contract/assets.hpp"
 #include "contract/case_json.hpp"
+#include "contract/cases.hpp"
+#include "contract/result_json.hpp"
+#include "contract/run_case.hpp"
+#include "contract/schema_check.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
-using server::check_against_schema;
-using server::result_to_json;
+using contract::check_against_schema;
+using contract::result_to_json;
 
 // A result shaped like a real one: 4 panels, a 3 x 3 field.
 solver::solve_result sample_result() {
@@ -55,14 +58,14 @@ solver::solve_result sample_result() {
   return r;
 }
 
-std::string describe(const std::vector<server::field_error>& errors) {
+std::string describe(const std::vector<contract::field_error>& errors) {
   std::string out;
   for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
   return out;
 }
 
 TEST(ResultJson, ValidatesAgainstTheResultSchema) {
-  auto parsed = server::parse_case(valid_cases()[2]);
+  auto parsed = contract::parse_case(valid_cases()[2]);
   ASSERT_TRUE(parsed.value);
   json j = result_to_json(sample_result(), parsed.normalized);
   EXPECT_TRUE(check_against_schema("schema/result.schema.json", j).empty())
@@ -79,7 +82,7 @@ TEST(ResultJson, ValidatesAgainstTheResultSchema) {
   EXPECT_EQ(j["field"]["inside"][0], false);
   EXPECT_EQ(j["case"], parsed.normalized);
   EXPECT_EQ(j["solver"]["name"], "shearfoil");
-  EXPECT_EQ(j["solver"]["version"], std::string(server::version()));
+  EXPECT_EQ(j["solver"]["version"], std::string(contract::version()));
 }
 
 TEST(ResultJson, FailureStatusWithEmptyArraysIsValid) {
@@ -88,7 +91,7 @@ TEST(ResultJson, FailureStatusWithEmptyArraysIsValid) {
   r.message = "panels cross near x = 0.98";
   r.converged = false;
   r.reference_is_stagnation = false;
-  json j = result_to_json(r, server::parse_case(minimal_case()).normalized);
+  json j = result_to_json(r, contract::parse_case(minimal_case()).normalized);
   EXPECT_TRUE(check_against_schema("schema/result.schema.json", j).empty())
       << describe(check_against_schema("schema/result.schema.json", j));
   EXPECT_EQ(j["status"], "bad_geometry");
@@ -131,9 +134,9 @@ TEST(ResultJson, NonFiniteValuesNeverBecomeNumbers) {
 TEST(ResultJson, SweepResultsAgainstTheResultSchema) {
   json polar = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"},
                                "sweep": {"type": "polar", "alpha_deg": [0, 2]}})");
-  auto parsed = server::parse_case(polar);
+  auto parsed = contract::parse_case(polar);
   ASSERT_TRUE(parsed.value) << describe(parsed.errors);
-  json j = server::run_case(parsed).result;
+  json j = contract::run_case(parsed).result;
   EXPECT_TRUE(check_against_schema("schema/result.schema.json", j).empty())
       << describe(check_against_schema("schema/result.schema.json", j));
   EXPECT_FALSE(j.contains("cl"));
@@ -177,7 +180,7 @@ TEST(ResultJson, StationObjectInTheSingleResult) {
 
 TEST(Schemas, EmbeddedAndDraft07) {
   for (const char* path : {"schema/case.schema.json", "schema/result.schema.json"}) {
-    auto text = server::find_asset(path);
+    auto text = contract::find_asset(path);
     ASSERT_TRUE(text) << path;
     json s = json::parse(*text);
     EXPECT_EQ(s["$schema"], "http://json-schema.org/draft-07/schema#");
@@ -191,7 +194,7 @@ TEST(Schemas, EmbeddedAndDraft07) {
 
 // Every property of the case schema says what it is, with units.
 TEST(Schemas, EveryCasePropertyIsDescribed) {
-  json s = json::parse(*server::find_asset("schema/case.schema.json"));
+  json s = json::parse(*contract::find_asset("schema/case.schema.json"));
   std::vector<std::string> missing;
   auto visit = [&](auto&& self, const json& node, const std::string& where) -> void {
     if (!node.is_object()) return;

@@ -15,29 +15,32 @@
 #include <numbers>
 #include <vector>
 
-#include "contract/cases.hpp"
 #include "contract/case_json.hpp"
+#include "contract/cases.hpp"
+#include "contract/result_json.hpp"
+#include "contract/run_case.hpp"
+#include "contract/schema_check.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
-using server::case_kind;
-using server::check_against_schema;
-using server::parse_case;
-using server::run_case;
-using server::run_outcome;
+using contract::case_kind;
+using contract::check_against_schema;
+using contract::parse_case;
+using contract::run_case;
+using contract::run_outcome;
 using solver::solve_status;
 using ::testing::HasSubstr;
 
 constexpr double ft = 0.3048;
 
-std::string describe(const std::vector<server::field_error>& errors) {
+std::string describe(const std::vector<contract::field_error>& errors) {
   std::string out;
   for (const auto& e : errors) out += "[" + e.pointer + ": " + e.message + "] ";
   return out;
 }
 
-server::parsed_case parsed(const json& doc) {
+contract::parsed_case parsed(const json& doc) {
   auto p = parse_case(doc);
   EXPECT_TRUE(p.errors.empty()) << doc.dump() << " -> " << describe(p.errors);
   return p;
@@ -77,7 +80,7 @@ TEST(RunCase, SingleCaseIsTheSolverResult) {
     auto p = parsed(doc);
     ASSERT_EQ(p.kind, case_kind::single);
     run_outcome out = run_case(p);
-    const json expected = server::result_to_json(solver::solve(*p.value), p.normalized);
+    const json expected = contract::result_to_json(solver::solve(*p.value), p.normalized);
     EXPECT_EQ(out.result, expected);
     EXPECT_EQ(out.status, solve_status::ok);
     ASSERT_TRUE(out.cl);
@@ -91,7 +94,7 @@ TEST(RunCase, SingleCaseProgressPerIteration) {
   auto p = parsed(valid_cases()[2]);  // a Gaussian jet: iterates
   std::vector<std::pair<int, int>> calls;
   std::vector<double> residuals;
-  server::run_control control;
+  contract::run_control control;
   control.progress = [&](int done, int total) { calls.emplace_back(done, total); };
   control.iteration = [&](int, double r) { residuals.push_back(r); };
   run_outcome out = run_case(p, control);
@@ -122,7 +125,7 @@ TEST(RunCase, PolarRowsEqualSingleSolves) {
     auto p = parsed(doc);
     ASSERT_EQ(p.kind, case_kind::polar);
     std::vector<std::pair<int, int>> progress;
-    server::run_control control;
+    contract::run_control control;
     control.progress = [&](int d, int t) { progress.emplace_back(d, t); };
     run_outcome out = run_case(p, control);
     ASSERT_EQ(out.status, solve_status::ok) << out.message;
@@ -192,7 +195,7 @@ TEST(RunCase, StationResultCarriesTheStationAndTheField) {
   auto p = parsed(doc);
   ASSERT_EQ(p.kind, case_kind::station);
   std::vector<std::pair<int, int>> progress;
-  server::run_control control;
+  contract::run_control control;
   control.progress = [&](int d, int t) { progress.emplace_back(d, t); };
   run_outcome out = run_case(p, control);
   ASSERT_EQ(out.status, solve_status::ok) << out.message;
@@ -261,7 +264,7 @@ TEST(RunCase, FlightTableColumnsAndOrder) {
   auto p = parsed(small_flight());
   ASSERT_EQ(p.kind, case_kind::flight);
   std::vector<std::pair<int, int>> progress;
-  server::run_control control;
+  contract::run_control control;
   control.progress = [&](int d, int t) { progress.emplace_back(d, t); };
   run_outcome out = run_case(p, control);
   ASSERT_EQ(out.status, solve_status::ok) << out.message;
@@ -380,7 +383,7 @@ TEST(RunCase, FailedRowsAreNullNotNan) {
 TEST(RunCase, CancelStopsBetweenRows) {
   {
     std::atomic<bool> cancel{false};
-    server::run_control control;
+    contract::run_control control;
     control.cancel = &cancel;
     control.progress = [&](int done, int) {
       if (done == 2) cancel = true;
@@ -402,7 +405,7 @@ TEST(RunCase, CancelStopsBetweenRows) {
     json doc = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"},
                                "sweep": {"type": "polar", "alpha_deg": {"from": 0, "to": 5, "step": 1}}})");
     std::atomic<bool> cancel{false};
-    server::run_control control;
+    contract::run_control control;
     control.cancel = &cancel;
     control.progress = [&](int done, int) {
       if (done == 3) cancel = true;
@@ -417,7 +420,7 @@ TEST(RunCase, CancelStopsBetweenRows) {
   {
     // Canceled before it starts: nothing is solved.
     std::atomic<bool> cancel{true};
-    server::run_control control;
+    contract::run_control control;
     control.cancel = &cancel;
     run_outcome out = run_case(parsed(small_flight()), control);
     EXPECT_EQ(out.status, solve_status::canceled);
@@ -447,7 +450,7 @@ TEST(RunCase, ExampleSizedCrossingShowsTheLiftDrop) {
 TEST(TableCsv, Rfc4180) {
   json table = json::parse(R"({"columns": ["a", "b, c", "d"], "units": {},
     "rows": [[1, 0.1, "plain"], [null, true, "with \"quotes\", and a comma"], [-2.5e-7, false, "two\nlines"]]})");
-  EXPECT_EQ(server::table_to_csv(table),
+  EXPECT_EQ(contract::table_to_csv(table),
             "a,\"b, c\",d\r\n"
             "1,0.1,plain\r\n"
             ",true,\"with \"\"quotes\"\", and a comma\"\r\n"
@@ -455,16 +458,16 @@ TEST(TableCsv, Rfc4180) {
   // Numbers round-trip exactly.
   const double v = 0.1 + 0.2;
   json t2 = {{"columns", {"v"}}, {"rows", {{v}}}};
-  const std::string text = server::table_to_csv(t2);
+  const std::string text = contract::table_to_csv(t2);
   EXPECT_EQ(std::stod(text.substr(3)), v);
   EXPECT_LE(text.size() - 5, 17u + 2);
   for (const json& bad : {json(nullptr), json::object(), json::parse(R"({"columns": 3, "rows": []})")})
-    EXPECT_EQ(server::table_to_csv(bad), "");
+    EXPECT_EQ(contract::table_to_csv(bad), "");
 }
 
 TEST(TableCsv, FlightTableHasAHeaderAndOneLinePerRow) {
   run_outcome out = run_case(parsed(small_flight(false)));
-  const std::string csv = server::table_to_csv(out.result["table"]);
+  const std::string csv = contract::table_to_csv(out.result["table"]);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
   EXPECT_EQ(csv.substr(0, csv.find("\r\n")),
             "altitude,station,x,wind_u,wind_w,local_speed,flow_angle_deg,cl_prime,cm_le_prime,cm_c4_prime,cl,cd,"

@@ -1,4 +1,4 @@
-// parse_case for the issue-4 additions: the wind_field onset (microburst,
+// parse_case for wind fields and sweeps: the wind_field onset (microburst,
 // inline grid, stored field through a resolver), its units and defaults, and
 // the sweeps (polar, flight). Errors name the field by JSON pointer.
 #include <gmock/gmock.h>
@@ -9,14 +9,15 @@
 
 #include "contract/case_json.hpp"
 #include "contract/cases.hpp"
+#include "contract/schema_check.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
 using json = nlohmann::json;
-using server::case_kind;
-using server::field_error;
-using server::parse_case;
+using contract::case_kind;
+using contract::field_error;
+using contract::parse_case;
 using ::testing::HasSubstr;
 
 constexpr double ft = 0.3048;
@@ -55,7 +56,7 @@ TEST(WindCase, DefaultsFilledInSi) {
   EXPECT_FALSE(p.normalized.contains("sweep"));
 
   ASSERT_TRUE(p.wind);
-  const server::wind_onset& w = *p.wind;
+  const contract::wind_onset& w = *p.wind;
   EXPECT_DOUBLE_EQ(w.chord, 10 * ft);
   EXPECT_DOUBLE_EQ(w.airspeed, 100.0);
   EXPECT_DOUBLE_EQ(w.station.altitude, 250 * ft);
@@ -81,7 +82,7 @@ TEST(WindCase, DefaultsInFeetAndKnots) {
   EXPECT_NEAR(o["field"]["radius"].get<double>(), 1000 / ft, 1e-9);
   EXPECT_NEAR(o["field"]["max_outflow"].get<double>(), 10 / kt, 1e-12);
   // Back in SI they are the defaults again (to rounding).
-  const server::wind_onset& w = *p.wind;
+  const contract::wind_onset& w = *p.wind;
   EXPECT_NEAR(w.airspeed, 100.0, 1e-12);
   EXPECT_NEAR(w.chord, 3.048, 1e-15);
   const auto& m = std::get<solver::microburst>(*w.model);

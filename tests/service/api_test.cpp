@@ -1,6 +1,6 @@
 // The HTTP API against the real service (store, workers, HTTP server) bound
 // to 127.0.0.1 on an ephemeral port, with its database in a temp dir: every
-// route of issue 3, success and error paths.
+// job, result and operations route, success and error paths.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 

@@ -10,11 +10,18 @@
 #include <random>
 
 #include "contract/case_json.hpp"
-#include "service/windfields.hpp"
+#include "contract/wind_field.hpp"
+#include "service/stored_wind_fields.hpp"
 #include "service_test_support.hpp"
 
 namespace shearfoil::server {
 namespace {
+
+using contract::parse_case;
+using contract::parse_windfield;
+using contract::parsed_case;
+using contract::parsed_windfield;
+using contract::windfield_from_csv;
 
 using namespace testing;
 
@@ -45,7 +52,7 @@ std::vector<json> seeds() {
                {"iteration", {{"max", 20}, {"tolerance", 1e-3}}},
                {"name", "fuzz seed"},
                {"priority", 3}});
-  // Issue 4: a polar, a flight through the built-in microburst, a station on a
+  // Sweeps and wind fields: a polar, a flight through the built-in microburst, a station on a
   // stored field (wf_1, stored by the test before it starts).
   s.push_back({{"airfoil", {{"type", "naca4"}, {"code", "0012"}}},
                {"onset", {{"type", "uniform"}, {"speed", 1.0}}},

@@ -1,9 +1,9 @@
-// The routes of issue 4 against the real service on 127.0.0.1 with its
+// The sweep and wind-field routes against the real service on 127.0.0.1 with its
 // database in a temp dir: stored wind fields (POST as JSON and as CSV, list,
 // GET, every error status), flight and polar jobs through the queue with
 // their progress, tables as JSON and CSV, SVG plots, cancel of a long sweep
-// between stations, stored ids resolved at submission, and an issue-3
-// database upgraded in place.
+// between stations, stored ids resolved at submission, and a database of
+// schema version 1 (before sweeps and wind fields) upgraded in place.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -673,13 +673,13 @@ TEST(Sweeps, TheShippedSampleFieldUploadsAsCsvOrJsonAndFliesLikeTheInlineExample
 
 // ------------------------------------------------------------------ upgrade
 
-TEST(Sweeps, ADatabaseFromIssueThreeIsUpgradedInPlace) {
+TEST(Sweeps, ADatabaseOfSchemaVersionOneIsUpgradedInPlace) {
   temp_dir dir;
   const std::string path = dir.file("jobs.db");
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    // Version 1 exactly as issue 3 created it, with one finished job.
+    // Version 1 exactly as the first job store created it, with one finished job.
     const char* v1 =
         "PRAGMA journal_mode=WAL;"
         "CREATE TABLE jobs (id INTEGER PRIMARY KEY AUTOINCREMENT, status TEXT NOT NULL CHECK (status IN "

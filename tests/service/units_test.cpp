@@ -1,19 +1,24 @@
 // Units of the service that need no server: configuration, Cp CSV and SVG,
 // sweep plots, wind-field ids and documents, JSON log lines, Prometheus text,
-// pagination cursors.
+// pagination cursors, the route table against schema/openapi.yaml.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
+#include <regex>
+#include <set>
 #include <sstream>
 
+#include "contract/assets.hpp"
+#include "contract/run_case.hpp"
 #include "service/config.hpp"
 #include "service/cp_output.hpp"
 #include "service/http_api.hpp"
+#include "service/http_routes.hpp"
 #include "service/logging.hpp"
 #include "service/metrics.hpp"
 #include "service/svg_plot.hpp"
-#include "service/windfields.hpp"
+#include "service/stored_wind_fields.hpp"
 #include "xml_check.hpp"
 
 namespace shearfoil::server {
@@ -28,7 +33,7 @@ config_result parse(std::vector<const char*> args, std::map<std::string, std::st
   });
 }
 
-TEST(Config, DefaultsMatchTheIssue) {
+TEST(Config, DefaultsAreTheDocumentedOnes) {
   auto r = parse({});
   ASSERT_TRUE(r.config) << r.error;
   EXPECT_EQ(r.config->port, 8080);
@@ -385,6 +390,47 @@ TEST(RouteLabel, UsesTemplatesNotRawPaths) {
   EXPECT_EQ(route_label("/v1/windfields/wf_3"), "/v1/windfields/{id}");
   EXPECT_EQ(route_label("/v1/windfields/wf_3/u"), "unmatched");
   EXPECT_EQ(route_label("/no/such/thing"), "unmatched");
+}
+
+// The OpenAPI description (as embedded in the executable) documents exactly
+// the routes the server answers, with the same methods: every path under
+// "paths:" with its operations (get, post, delete, ...), against the route
+// table. HEAD and OPTIONS are implied by the server and not documented.
+TEST(RouteTable, EqualsTheOpenApiPaths) {
+  auto yaml = contract::find_asset("schema/openapi.yaml");
+  ASSERT_TRUE(yaml);
+  std::map<std::string, std::set<std::string>> documented;
+  std::istringstream in{std::string(*yaml)};
+  const std::regex path_line(R"(^  (/\S*):\s*$)"), method_line(R"(^    (get|put|post|delete|patch|head|options):\s*$)");
+  bool in_paths = false;
+  std::string current, line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') in_paths = line.starts_with("paths:");
+    if (!in_paths) continue;
+    std::smatch m;
+    if (std::regex_match(line, m, path_line)) {
+      current = m[1];
+      documented[current];
+    } else if (!current.empty() && std::regex_match(line, m, method_line)) {
+      std::string method = m[1];
+      for (auto& ch : method) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      documented[current].insert(method);
+    }
+  }
+  std::map<std::string, std::set<std::string>> routed;
+  for (const route& r : route_table())
+    for (const auto& method : r.methods) routed[std::string(r.path)].insert(std::string(method.method));
+  EXPECT_GE(routed.size(), 18u);
+  EXPECT_EQ(documented, routed);
+}
+
+TEST(RouteTable, AllowHeaderListsHeadAfterGet) {
+  for (const route& r : route_table()) {
+    const std::string allow = allowed_methods(r);
+    EXPECT_EQ(allow.find("GET") != std::string::npos, allow.find("GET, HEAD") != std::string::npos) << r.path;
+  }
+  EXPECT_EQ(route_label("/"), "/");
+  EXPECT_EQ(route_label("/index.html"), "/{asset}");
 }
 
 }  // namespace

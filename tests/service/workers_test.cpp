@@ -17,7 +17,7 @@ namespace {
 using namespace testing;
 using clock_type = std::chrono::steady_clock;
 
-std::string normalized_case() { return parse_case(uniform_case(2.0, 40)).normalized.dump(); }
+std::string normalized_case() { return contract::parse_case(uniform_case(2.0, 40)).normalized.dump(); }
 
 std::int64_t submit(job_store& s) {
   new_job j{normalized_case(), 0, ""};

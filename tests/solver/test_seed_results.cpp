@@ -2,8 +2,7 @@
 // copied to data/): every case with its set-up and tolerance. Where we do not
 // reproduce the seed (the Appendix E Gaussian jet and the Gaussian jets of
 // Figs. 5.8-5.10), the expected value stays the seed's and the test asserts the
-// documented gap, so a further drift either way fails; see the solver issue's
-// closing note for why.
+// documented gap, so a further drift either way fails (README.md, "Accuracy").
 #include <gtest/gtest.h>
 
 #include <fstream>

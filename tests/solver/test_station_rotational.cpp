@@ -174,7 +174,7 @@ TEST(RotationalStation, LinearFieldAgreesWithTheExactLinearCentreModel) {
 }
 
 TEST(RotationalStation, MicroburstCrossingHasTheDissertationsShapeAndShearAddsLittle) {
-  // Issue 4's crossing: the built-in microburst, V_air = 100 m/s, altitudes
+  // The reference crossing (as in the benchmarks): the built-in microburst, V_air = 100 m/s, altitudes
   // 250-1750 ft, alpha 0 and 5 deg, the seed's 10 ft chord and 50-chord square.
   const wind_model wind = default_microburst();
   const double R = std::get<microburst>(wind).radius;

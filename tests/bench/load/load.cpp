@@ -1,4 +1,4 @@
-// Load benchmark of `shearfoil serve` (issue 3, "Speed"), loopback only and
+// Load benchmark of `shearfoil serve` (its speed targets), loopback only and
 // bounded in time. Not a test: it prints numbers.
 //
 //   1. idle RSS of a fresh server;

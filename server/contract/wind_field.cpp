@@ -20,10 +20,11 @@
 #include <utility>
 #include <vector>
 
-#include "contract/case_json.hpp"
-#include "contract/windfield_detail.hpp"
+#include "contract/wind_field.hpp"
 
-namespace shearfoil::server {
+#include "contract/detail.hpp"
+
+namespace shearfoil::contract {
 namespace {
 
 using json = nlohmann::json;
@@ -541,4 +542,4 @@ parsed_windfield windfield_from_csv(std::string_view text, const std::string& le
   return r;
 }
 
-}  // namespace shearfoil::server
+}  // namespace shearfoil::contract

@@ -1,5 +1,5 @@
-// Wind-field ids, metadata and the store resolver (see windfields.hpp).
-#include "service/windfields.hpp"
+// Wind-field ids, metadata and the store resolver (see stored_wind_fields.hpp).
+#include "service/stored_wind_fields.hpp"
 
 #include <charconv>
 
@@ -82,7 +82,7 @@ std::string windfield_document_text(const windfield_record& r) {
   return head + "," + doc.substr(open + 1);
 }
 
-windfield_resolver store_resolver(job_store& store, std::size_t* bytes) {
+contract::windfield_resolver store_resolver(job_store& store, std::size_t* bytes) {
   return [&store, bytes](const std::string& id_text) -> std::optional<nlohmann::json> {
     auto id = parse_windfield_id(id_text);
     if (!id) return std::nullopt;

@@ -8,16 +8,17 @@
 #include <random>
 #include <string>
 
-#include "contract/case_json.hpp"
 #include "contract/cases.hpp"
+#include "contract/schema_check.hpp"
+#include "contract/wind_field.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
 using json = nlohmann::json;
-using server::field_error;
-using server::parse_windfield;
-using server::windfield_from_csv;
+using contract::field_error;
+using contract::parse_windfield;
+using contract::windfield_from_csv;
 using ::testing::HasSubstr;
 
 // A 3 x 2 grid with u = 10 x + z, w = -z (x fastest).
@@ -71,7 +72,7 @@ TEST(WindfieldJson, AcceptsAndNormalizes) {
 TEST(WindfieldJson, ConvertsToSi) {
   auto p = parse_windfield(small_document());
   ASSERT_TRUE(p.errors.empty());
-  const solver::gridded_wind g = server::gridded_wind_from_document(p.normalized);
+  const solver::gridded_wind g = contract::gridded_wind_from_document(p.normalized);
   EXPECT_DOUBLE_EQ(g.x0, -100 * 0.3048);
   EXPECT_DOUBLE_EQ(g.dz, 25 * 0.3048);
   EXPECT_DOUBLE_EQ(g.u[5], 25 * 1852.0 / 3600.0);

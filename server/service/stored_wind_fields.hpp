@@ -1,4 +1,4 @@
-// Stored wind fields as the API shows them (issue 4): their ids, the metadata
+// Stored wind fields as the API shows them: their ids, the metadata
 // a listing carries, and the resolver through which parse_case finds a
 // `{"type": "stored", "id": ...}` field in the job store.
 //
@@ -38,6 +38,6 @@ std::string windfield_document_text(const windfield_record& record);
 // A resolver reading the store: the stored document of an id, parsed, or
 // nullopt for an unknown or malformed id. `bytes`, when given, accumulates the
 // size of the documents it returned (a rough cost of the parsed case).
-windfield_resolver store_resolver(job_store& store, std::size_t* bytes = nullptr);
+contract::windfield_resolver store_resolver(job_store& store, std::size_t* bytes = nullptr);
 
 }  // namespace shearfoil::server
