@@ -63,6 +63,12 @@ target_include_directories(shearfoil_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(shearfoil_service PUBLIC shearfoil_contract SQLite::SQLite3
                       spdlog::spdlog PkgConfig::HTTPLIB Threads::Threads)
 
-add_executable(shearfoil main.cpp)
+# The executable: main.cpp dispatches to one file per subcommand (cli/).
+add_executable(shearfoil
+  main.cpp
+  cli/cli_io.cpp
+  cli/schema_command.cpp
+  cli/solve_command.cpp
+  cli/wind_field_command.cpp)
 target_link_libraries(shearfoil PRIVATE shearfoil_contract shearfoil_service)
 target_compile_definitions(shearfoil PRIVATE SHEARFOIL_VERSION="${PROJECT_VERSION}")

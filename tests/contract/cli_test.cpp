@@ -114,10 +114,6 @@ json parse_result(const run_result& r) {
   return j;
 }
 
-#define SKIP_UNTIL_SOLVER(r)                                                      \
-  if ((r).code == 2 && (r).err.find("solver not yet implemented") != std::string::npos) \
-  GTEST_SKIP() << "waiting for the solver (solve() is still the scaffold)"
-
 // ---------------------------------------------------------------- commands
 
 TEST_F(Cli, Version) {
@@ -258,7 +254,6 @@ TEST_F(Cli, UnreadableFile) {
 TEST_F(Cli, UniformNaca0012AtZeroHasNoLift) {
   json c = minimal_case();
   auto r = solve(c);
-  SKIP_UNTIL_SOLVER(r);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   json j = parse_result(r);
@@ -275,7 +270,6 @@ TEST_F(Cli, UniformNaca2412AtFourDegrees) {
   json c = json::parse(R"({"airfoil": {"type": "naca4", "code": "2412"}, "alpha_deg": 4,
                            "onset": {"type": "uniform", "speed": 1}})");
   auto r = solve(c);
-  SKIP_UNTIL_SOLVER(r);
   ASSERT_EQ(r.code, 0) << r.err;
   json j = parse_result(r);
   EXPECT_GT(j["cl"].get<double>(), 0.6);
@@ -296,7 +290,6 @@ TEST_F(Cli, LinearShear) {
   json c = json::parse(R"({"airfoil": {"type": "joukowski"}, "alpha_deg": 4,
                            "onset": {"type": "linear_shear", "speed": 1, "shear": 0.2}})");
   auto r = solve(c);
-  SKIP_UNTIL_SOLVER(r);
   ASSERT_EQ(r.code, 0) << r.err;
   json j = parse_result(r);
   EXPECT_TRUE(std::isfinite(j["cl"].get<double>()));
@@ -309,7 +302,6 @@ TEST_F(Cli, GaussianJetOnASmallGrid) {
                            "onset": {"type": "gaussian", "speed": 1, "amplitude": 0.5, "width": 1},
                            "domain": {"grid": 21}, "output": {"field": true}})");
   auto r = solve(c);
-  SKIP_UNTIL_SOLVER(r);
   ASSERT_EQ(r.code, 0) << r.err;
   json j = parse_result(r);
   EXPECT_TRUE(std::isfinite(j["cl"].get<double>()));
@@ -329,7 +321,6 @@ TEST_F(Cli, DraftOverAHeadwind) {
                            "draft": {"type": "cosine", "speed": 0.1, "direction": "down"},
                            "domain": {"grid": 21}})");
   auto r = solve(c);
-  SKIP_UNTIL_SOLVER(r);
   ASSERT_EQ(r.code, 0) << r.err;
   json j = parse_result(r);
   EXPECT_TRUE(std::isfinite(j["cl"].get<double>()));
@@ -341,7 +332,6 @@ TEST_F(Cli, UserCoordinatesFromDatText) {
             {"onset", {{"type", "uniform"}}},
             {"panels", 40}};
   auto r = solve(c);
-  SKIP_UNTIL_SOLVER(r);
   ASSERT_EQ(r.code, 0) << r.err;
   json j = parse_result(r);
   EXPECT_LT(std::abs(j["cl"].get<double>()), 0.05);  // a symmetric section at 0 degrees
@@ -352,7 +342,6 @@ TEST_F(Cli, SolverFailureExitsThreeWithTheResult) {
   json c = {{"airfoil", {{"type", "coordinates"}, {"points", {{1, 0}, {0.5, 0}, {0, 0}, {0.5, 0}, {1, 0}}}}},
             {"onset", {{"type", "uniform"}}}};
   auto r = solve(c);
-  SKIP_UNTIL_SOLVER(r);
   ASSERT_EQ(r.code, 3) << r.err << r.out.substr(0, 200);
   EXPECT_TRUE(one_line(r.err)) << r.err;
   EXPECT_THAT(r.err, StartsWith("shearfoil: solver failed: "));

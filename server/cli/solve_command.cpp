@@ -1,0 +1,114 @@
+// `shearfoil solve CASE.json`: one case (a single solve, a station in a wind
+// field, a polar or a flight) through contract::run_case, its result JSON on
+// stdout, or with --table / --csv a sweep's table alone.
+//
+// Exit codes: 0 a result was printed (also when the iteration did not
+// converge, or some rows of a sweep failed: see "converged", "status" and
+// "failed_rows"); 2 the input was unusable (unreadable file, malformed JSON, a
+// value outside the case schema, a stored wind field, which only the service
+// can resolve), with exactly one line on stderr naming the field and the
+// rule; 3 the solver failed on a valid case (bad_geometry, singular), with one
+// line on stderr and the result JSON on stdout.
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/cli.hpp"
+#include "contract/case_json.hpp"
+#include "contract/run_case.hpp"
+
+namespace shearfoil::cli {
+
+namespace solver = shearfoil::solver;
+using json = nlohmann::json;
+
+int solve_command(const std::vector<std::string>& args) {
+  bool pretty = false, table = false, csv = false;
+  std::vector<std::string> files;
+  for (const auto& a : args) {
+    if (a == "--pretty") pretty = true;
+    else if (a == "--compact") pretty = false;
+    else if (a == "--table") table = true;
+    else if (a == "--csv") table = csv = true;
+    else if (a == "-h" || a == "--help") {
+      std::cout << "usage: shearfoil solve [--pretty] [--table | --csv] CASE.json   ('-' reads standard input)\n"
+                   "  --table  print only a sweep's table (JSON); --csv  the table as CSV\n";
+      return 0;
+    } else if (a.size() > 1 && a[0] == '-') {
+      error_line("solve: unknown option '" + a + "' (usage: shearfoil solve [--pretty] CASE.json)");
+      return 2;
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() != 1) {
+    error_line("solve: expected one case file (usage: shearfoil solve [--pretty] CASE.json, '-' for stdin)");
+    return 2;
+  }
+  const std::string& path = files.front();
+  const std::string shown = path == "-" ? std::string("standard input") : path;
+
+  std::string text, error;
+  if (!read_input(path, text, error)) {
+    error_line(error);
+    return 2;
+  }
+  json document;
+  try {
+    document = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..."
+    auto colon = what.find(": ", what.find("parse error"));
+    std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+    error_line("malformed JSON in " + shown + " at byte " + std::to_string(e.byte) + ": " + reason);
+    return 2;
+  }
+
+  contract::parsed_case parsed = contract::parse_case(document);
+  if (!parsed.errors.empty()) {
+    error_line("invalid case: " + contract::summarize(parsed.errors));
+    return 2;
+  }
+  const bool sweep = parsed.kind == contract::case_kind::polar || parsed.kind == contract::case_kind::flight;
+  if (table && !sweep) {
+    error_line("solve: --table and --csv need a sweep case (\"sweep\": polar or flight); this is a " +
+               std::string(contract::to_string(parsed.kind)) + " case");
+    return 2;
+  }
+
+  const contract::run_outcome outcome = contract::run_case(parsed);
+  auto print = [&] {
+    if (csv) {
+      const std::string text = contract::table_to_csv(outcome.result.value("table", json::object()));
+      std::fwrite(text.data(), 1, text.size(), stdout);
+      std::fflush(stdout);
+    } else if (table) {
+      print_json(outcome.result.value("table", json::object()), pretty);
+    } else {
+      print_json(outcome.result, pretty);
+    }
+  };
+  switch (outcome.status) {
+    case solver::solve_status::ok:
+    case solver::solve_status::not_converged:
+    case solver::solve_status::canceled:
+      print();
+      return 0;
+    case solver::solve_status::bad_input:
+      // The contract let through a value the solver refuses: report it as bad
+      // input, like any other.
+      error_line("invalid case: " + outcome.message);
+      return 2;
+    case solver::solve_status::bad_geometry:
+    case solver::solve_status::singular:
+      break;
+  }
+  print();
+  error_line(std::string("solver failed: ") + solver::to_string(outcome.status) +
+             (outcome.message.empty() ? std::string() : ": " + outcome.message));
+  return 3;
+}
+
+}  // namespace shearfoil::cli
