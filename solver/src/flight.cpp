@@ -128,11 +128,12 @@ crossing_table solve_crossing_uniform(const wind_model& model, const crossing_op
   return solve_crossing(model, u);
 }
 
-crossing_table solve_crossing(const wind_model& model, const crossing_options& o) {
-  crossing_table t;
-  const std::vector<double> attitudes = o.attitudes_deg.empty() ? std::vector<double>{o.base.alpha_deg} : o.attitudes_deg;
-  const int total = static_cast<int>(o.x.size() * o.altitudes.size() * attitudes.size());
-  t.rows.reserve(static_cast<std::size_t>(total));
+namespace {
+
+// The rows of a crossing, one per altitude, station and attitude (nested in
+// that order), with their positions and no results yet.
+void lay_out_rows(crossing_table& t, const crossing_options& o, const std::vector<double>& attitudes) {
+  t.rows.reserve(o.x.size() * o.altitudes.size() * attitudes.size());
   for (std::size_t a = 0; a < o.altitudes.size(); ++a)
     for (std::size_t i = 0; i < o.x.size(); ++i)
       for (double attitude : attitudes) {
@@ -143,27 +144,184 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
         r.alpha_deg = attitude;
         t.rows.push_back(r);
       }
-  auto fail_all = [&](solve_status st, const std::string& msg) {
-    t.status = st;
-    t.message = msg;
-    for (crossing_row& r : t.rows) {
-      r.status = st;
-      r.message = msg;
-      if (o.keep_results) {
-        solve_result res;
-        res.status = st;
-        res.message = msg;
-        res.converged = false;
-        t.results.push_back(std::move(res));
-      }
+}
+
+// The table with every row (and, with keep_results, every result) failed
+// for one reason.
+crossing_table fail_all(crossing_table t, const crossing_options& o, solve_status st, const std::string& msg) {
+  t.status = st;
+  t.message = msg;
+  for (crossing_row& r : t.rows) {
+    r.status = st;
+    r.message = msg;
+    if (o.keep_results) {
+      solve_result res;
+      res.status = st;
+      res.message = msg;
+      res.converged = false;
+      t.results.push_back(std::move(res));
     }
-    return t;
-  };
-  if (std::string e = validate(model); !e.empty()) return fail_all(solve_status::bad_input, e);
-  if (!(std::isfinite(o.chord) && o.chord > 0.0)) return fail_all(solve_status::bad_input, "chord: must be > 0 (m)");
-  if (!(std::isfinite(o.airspeed) && o.airspeed > 0.0))
-    return fail_all(solve_status::bad_input, "airspeed: must be > 0 (m/s)");
-  if (o.direction != 1 && o.direction != -1) return fail_all(solve_status::bad_input, "direction: must be +1 or -1");
+  }
+  return t;
+}
+
+// Why the wind model or the options cannot make a crossing ("" when they can).
+std::string crossing_input_error(const wind_model& model, const crossing_options& o) {
+  if (std::string e = validate(model); !e.empty()) return e;
+  if (!(std::isfinite(o.chord) && o.chord > 0.0)) return "chord: must be > 0 (m)";
+  if (!(std::isfinite(o.airspeed) && o.airspeed > 0.0)) return "airspeed: must be > 0 (m/s)";
+  if (o.direction != 1 && o.direction != -1) return "direction: must be +1 or -1";
+  return {};
+}
+
+// A row the sweep did not reach because it was canceled.
+void cancel_row(crossing_table& t, crossing_row& row, bool keep_results) {
+  row.status = solve_status::canceled;
+  row.message = "canceled";
+  t.status = solve_status::canceled;
+  t.message = "canceled";
+  if (keep_results) {
+    solve_result r;
+    r.status = solve_status::canceled;
+    r.message = "canceled";
+    r.converged = false;
+    t.results.push_back(std::move(r));
+  }
+}
+
+// Altitudes are above ground: the square must not reach below it (the method
+// has no ground plane, and the microburst model is not defined there). The
+// row's error when it does, "" otherwise.
+std::string below_ground_error(const crossing_row& row, const station_options& so, double chord) {
+  const double bottom = row.altitude + (so.square.center.y - 0.5 * so.square.size) * chord;
+  if (!(std::isfinite(bottom) && bottom < -1e-9 * chord)) return {};
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "station: the computational square reaches %.4g m below the ground at this altitude "
+                "(its lower edge is %.4g m below the station); fly higher or use a smaller domain.size",
+                -bottom, row.altitude - bottom);
+  return text;
+}
+
+// The case solved at a station. Rotational: the base case with a unit
+// uniform onset (replaced by the station's sampled onset) and V_air as the Cp
+// reference, so the solve gives the primed coefficients. Otherwise the
+// model's centre-wind case, which may adjust theta_deg (degrees).
+solve_case station_case(const solve_case& base, const station_onset& onset, station_model model, double& theta_deg) {
+  if (model != station_model::rotational)
+    return model == station_model::linear_center ? linear_center_case(base, onset, theta_deg)
+                                                 : uniform_center_case(base, onset, theta_deg);
+  solve_case c = base;
+  c.onset = uniform_flow{1.0};  // replaced by the station's onset below
+  c.vertical_draft.reset();
+  c.cp_reference.stagnation_streamline = false;
+  c.cp_reference.speed = 1.0;  // V_air: the solve gives the primed coefficients
+  return c;
+}
+
+// The row's coefficients from a solve that gave numbers, both ways: the
+// unprimed ones referenced to the local speed q and resolved normal to the
+// local wind (at theta_deg to the path), the primed ones referenced to V_air
+// and resolved normal to the path.
+void set_coefficients(crossing_row& row, const solve_result& r, station_model model, double theta_deg) {
+  const double q2 = row.local_speed * row.local_speed, th = theta_deg * deg;
+  const double ct = std::cos(th), st = std::sin(th);
+  if (model == station_model::rotational) {
+    // r is referenced to V_air and resolved normal to the path.
+    row.cl_prime = r.cl;
+    row.cm_le_prime = r.cm_le;
+    row.cm_c4_prime = r.cm_c4;
+    row.cl = (r.cl * ct - r.cd * st) / q2;
+    row.cd = (r.cd * ct + r.cl * st) / q2;
+    row.cm_le = r.cm_le / q2;
+    row.cm_c4 = r.cm_c4 / q2;
+  } else {
+    // r is referenced to q and resolved normal to the local wind.
+    row.cl = r.cl;
+    row.cd = r.cd;
+    row.cm_le = r.cm_le;
+    row.cm_c4 = r.cm_c4;
+    row.cl_prime = q2 * (r.cl * ct + r.cd * st);
+    row.cm_le_prime = q2 * r.cm_le;
+    row.cm_c4_prime = q2 * r.cm_c4;
+  }
+}
+
+// Solves one station row in place (status, message, wind, coefficients; the
+// table's status becomes canceled when the solve was). Returns the row's full
+// result when o.keep_results, its status made the row's when the row failed
+// around an ok solve.
+solve_result solve_row(const wind_model& model, const prepared_airfoil& pa, const crossing_options& o,
+                       const station_options& so, crossing_row& row, crossing_table& t) {
+  solve_result kept;
+  kept.converged = false;
+  station_options so_row = so;
+  so_row.alpha_deg = row.alpha_deg;
+  solve_case base = o.base;
+  base.alpha_deg = row.alpha_deg;
+  if (std::string e = below_ground_error(row, so, o.chord); !e.empty()) {
+    row.status = solve_status::bad_input;
+    row.message = e;
+    kept.status = row.status;
+    kept.message = row.message;
+    return kept;
+  }
+  try {
+    const station_onset onset(model, {row.x, row.altitude}, o.chord, o.airspeed, so_row);
+    row.wind = onset.wind_at_center();
+    const vec2 vc = onset.center_velocity();
+    row.local_speed = std::hypot(vc.x, vc.y);
+    double theta_deg = std::atan2(vc.y, vc.x) / deg;
+    const solve_case c = station_case(base, onset, o.model, theta_deg);
+    row.flow_angle_deg = theta_deg;
+    if (std::string e = validate(c); !e.empty()) {
+      row.status = solve_status::bad_input;
+      row.message = "station: local wind gives " + e;
+    } else if (!(row.local_speed > 0.0 && std::isfinite(row.local_speed))) {
+      row.status = solve_status::bad_input;
+      row.message = "station: no relative wind at the square's centre";
+    } else {
+      solve_result r;
+      if (o.model == station_model::rotational) {
+        const sampled_onset field([&onset](vec2 p) { return onset.velocity(p); }, c.grid_domain);
+        r = solve(pa, c, field, {o.iteration, o.cancel});
+      } else {
+        r = solve(pa, c, {o.iteration, o.cancel});
+      }
+      row.status = r.status;
+      row.message = r.message;
+      row.converged = r.converged;
+      if (r.status == solve_status::ok || r.status == solve_status::not_converged) {
+        set_coefficients(row, r, o.model, theta_deg);
+      } else if (r.status == solve_status::canceled) {
+        t.status = solve_status::canceled;
+        t.message = "canceled";
+      }
+      if (o.keep_results) kept = std::move(r);
+    }
+  } catch (const std::exception& ex) {
+    row.status = solve_status::bad_input;
+    row.message = ex.what();
+  }
+  if (kept.status == solve_status::ok && row.status != solve_status::ok) {
+    kept.status = row.status;
+    kept.message = row.message;
+  }
+  return kept;
+}
+
+}  // namespace
+
+// Lays out the rows, checks the inputs, prepares the airfoil once (and its
+// grid for the rotational model), then solves row by row, checking the
+// cancel flag before each and reporting (done, total) after each.
+crossing_table solve_crossing(const wind_model& model, const crossing_options& o) {
+  crossing_table t;
+  const std::vector<double> attitudes = o.attitudes_deg.empty() ? std::vector<double>{o.base.alpha_deg} : o.attitudes_deg;
+  const int total = static_cast<int>(o.x.size() * o.altitudes.size() * attitudes.size());
+  lay_out_rows(t, o, attitudes);
+  if (std::string e = crossing_input_error(model, o); !e.empty())
+    return fail_all(std::move(t), o, solve_status::bad_input, e);
 
   // The airfoil is prepared once from the base case with a uniform onset
   // (its onset does not enter the prepared systems).
@@ -173,7 +331,7 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
   solve_status st;
   std::string msg;
   prepared_airfoil pa = prepare(prep, st, msg);
-  if (st != solve_status::ok) return fail_all(st, msg);
+  if (st != solve_status::ok) return fail_all(std::move(t), o, st, msg);
   if (o.model == station_model::rotational) prepare_grid(pa, o.base.grid_domain, o.base.want_field);
 
   station_options so;
@@ -184,120 +342,11 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
   int done = 0;
   for (crossing_row& row : t.rows) {
     if (o.cancel && o.cancel->load(std::memory_order_relaxed)) {
-      row.status = solve_status::canceled;
-      row.message = "canceled";
-      t.status = solve_status::canceled;
-      t.message = "canceled";
-      if (o.keep_results) {
-        solve_result r;
-        r.status = solve_status::canceled;
-        r.message = "canceled";
-        r.converged = false;
-        t.results.push_back(std::move(r));
-      }
+      cancel_row(t, row, o.keep_results);
       continue;
     }
-    solve_result kept;
-    kept.converged = false;
-    // Altitudes are above ground: the square must not reach below it (the
-    // method has no ground plane, and the microburst model is not defined
-    // there).
-    station_options so_row = so;
-    so_row.alpha_deg = row.alpha_deg;
-    solve_case base = o.base;
-    base.alpha_deg = row.alpha_deg;
-    const double bottom = row.altitude + (so.square.center.y - 0.5 * so.square.size) * o.chord;
-    if (std::isfinite(bottom) && bottom < -1e-9 * o.chord) {
-      row.status = solve_status::bad_input;
-      char text[200];
-      std::snprintf(text, sizeof text,
-                    "station: the computational square reaches %.4g m below the ground at this altitude "
-                    "(its lower edge is %.4g m below the station); fly higher or use a smaller domain.size",
-                    -bottom, row.altitude - bottom);
-      row.message = text;
-      if (o.keep_results) {
-        kept.status = row.status;
-        kept.message = row.message;
-        t.results.push_back(std::move(kept));
-      }
-      ++done;
-      if (o.progress) o.progress(done, total);
-      continue;
-    }
-    try {
-      const station_onset onset(model, {row.x, row.altitude}, o.chord, o.airspeed, so_row);
-      row.wind = onset.wind_at_center();
-      const vec2 vc = onset.center_velocity();
-      row.local_speed = std::hypot(vc.x, vc.y);
-      double theta_deg = std::atan2(vc.y, vc.x) / deg;
-      solve_case c;
-      if (o.model == station_model::rotational) {
-        c = base;
-        c.onset = uniform_flow{1.0};  // replaced by the station's onset below
-        c.vertical_draft.reset();
-        c.cp_reference.stagnation_streamline = false;
-        c.cp_reference.speed = 1.0;  // V_air: the solve gives the primed coefficients
-      } else {
-        c = o.model == station_model::linear_center ? linear_center_case(base, onset, theta_deg)
-                                                    : uniform_center_case(base, onset, theta_deg);
-      }
-      row.flow_angle_deg = theta_deg;
-      if (std::string e = validate(c); !e.empty()) {
-        row.status = solve_status::bad_input;
-        row.message = "station: local wind gives " + e;
-      } else if (!(row.local_speed > 0.0 && std::isfinite(row.local_speed))) {
-        row.status = solve_status::bad_input;
-        row.message = "station: no relative wind at the square's centre";
-      } else {
-        solve_result r;
-        if (o.model == station_model::rotational) {
-          const sampled_onset field([&onset](vec2 p) { return onset.velocity(p); }, c.grid_domain);
-          r = solve(pa, c, field, {o.iteration, o.cancel});
-        } else {
-          r = solve(pa, c, {o.iteration, o.cancel});
-        }
-        row.status = r.status;
-        row.message = r.message;
-        row.converged = r.converged;
-        if (r.status == solve_status::ok || r.status == solve_status::not_converged) {
-          const double q2 = row.local_speed * row.local_speed, th = theta_deg * deg;
-          const double ct = std::cos(th), st = std::sin(th);
-          if (o.model == station_model::rotational) {
-            // r is referenced to V_air and resolved normal to the path.
-            row.cl_prime = r.cl;
-            row.cm_le_prime = r.cm_le;
-            row.cm_c4_prime = r.cm_c4;
-            row.cl = (r.cl * ct - r.cd * st) / q2;
-            row.cd = (r.cd * ct + r.cl * st) / q2;
-            row.cm_le = r.cm_le / q2;
-            row.cm_c4 = r.cm_c4 / q2;
-          } else {
-            // r is referenced to q and resolved normal to the local wind.
-            row.cl = r.cl;
-            row.cd = r.cd;
-            row.cm_le = r.cm_le;
-            row.cm_c4 = r.cm_c4;
-            row.cl_prime = q2 * (r.cl * ct + r.cd * st);
-            row.cm_le_prime = q2 * r.cm_le;
-            row.cm_c4_prime = q2 * r.cm_c4;
-          }
-        } else if (r.status == solve_status::canceled) {
-          t.status = solve_status::canceled;
-          t.message = "canceled";
-        }
-        if (o.keep_results) kept = std::move(r);
-      }
-    } catch (const std::exception& ex) {
-      row.status = solve_status::bad_input;
-      row.message = ex.what();
-    }
-    if (o.keep_results) {
-      if (kept.status == solve_status::ok && row.status != solve_status::ok) {
-        kept.status = row.status;
-        kept.message = row.message;
-      }
-      t.results.push_back(std::move(kept));
-    }
+    solve_result kept = solve_row(model, pa, o, so, row, t);
+    if (o.keep_results) t.results.push_back(std::move(kept));
     ++done;
     if (o.progress) o.progress(done, total);
   }
