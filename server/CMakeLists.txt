@@ -1,5 +1,6 @@
 # The service layer: JSON <-> solver types (contract/), the job store, workers and
-# HTTP routes (service/), and the one executable `shearfoil` (main.cpp).
+# HTTP routes (service/), and the one executable `shearfoil` (main.cpp and its
+# subcommands in cli/).
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(spdlog REQUIRED)
