@@ -181,6 +181,7 @@ EulerReference::EulerReference(const JoukowskiExact& foil, const HeadwindProfile
   };
   std::vector<double> x = pack(u_, y_s_);
   bool converged = false;
+  double res_prev = 1e300;
   for (iterations_ = 1; iterations_ <= controls_.max_iterations; ++iterations_) {
     std::copy(x.begin(), x.end() - 1, u_.begin());
     y_s_ = x.back();
@@ -208,6 +209,17 @@ EulerReference::EulerReference(const JoukowskiExact& foil, const HeadwindProfile
       converged = true;
       break;
     }
+    // Safeguard: when the residual grows, the history no longer describes the
+    // map locally; drop it and take a damped Picard step.
+    if (res > 2.0 * res_prev && !dx.empty()) {
+      dx.clear();
+      dr.clear();
+      x_prev.clear();
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.5 * r[i];
+      res_prev = res;
+      continue;
+    }
+    res_prev = res;
     if (!x_prev.empty()) {
       std::vector<double> ddx(x.size()), ddr(x.size());
       for (std::size_t i = 0; i < x.size(); ++i) {
