@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 
 #include "support/euler_reference.hpp"
 #include "support/joukowski_exact.hpp"
@@ -84,6 +85,48 @@ TEST(EulerReferenceLinearShear, MatchesShearExactLiftSpeedAndCirculation) {
                 1e-8 * std::abs(cl_exact - c.foil.cl(alpha)));
     for (double r : {2.0, 50.0}) EXPECT_NEAR(2.0 * e.momentumForces(r).lift, cl_exact, 1e-10) << r;
   }
+}
+
+// A jet: the lift from the surface integral of q^2/2 and from the momentum
+// balance on control circles agree (the field satisfies Euler's equations, not
+// just the boundary conditions); the lift is converged in angular and radial
+// resolution and outer radius; the datum is self-consistent.
+TEST(EulerReferenceJet, MomentumBalanceAndConvergenceInGridAndOuterRadius) {
+  const HeadwindProfile jet = HeadwindProfile::gaussian(1.0, 2.0, 1.0);
+  const EulerReference coarse(cambered(), jet, 0.0, {512, 48, 50.0});
+  const EulerReference fine(cambered(), jet, 0.0, {1024, 64, 100.0});
+  const double cl = fine.cl(1.0);
+  ASSERT_GT(cl, 5.0);
+  for (double r : {1.5, 3.0, 20.0}) {
+    EXPECT_NEAR(2.0 * fine.momentumForces(r).lift, cl, 1e-5 * cl) << r;
+    EXPECT_NEAR(fine.momentumForces(r).drag, fine.drag(), 1e-5 * cl) << r;
+  }
+  EXPECT_NEAR(fine.drag(), 0.0, 1e-5 * cl);  // d'Alembert holds in a parallel shear flow
+  EXPECT_NEAR(coarse.cl(1.0), cl, 1e-4 * cl);
+  // Stagnation-height datum: y_s is the wind-frame height of the front
+  // stagnation point of the solution itself.
+  const std::complex<double> stag = fine.foil().mapNormalised(fine.foil().zeta(fine.stagnationTheta()));
+  EXPECT_NEAR(fine.yS(), stag.imag(), 1e-10);
+  EXPECT_LT(std::abs(fine.yS()), 0.01);
+  // A given datum is honoured, and a lower dividing streamline (more of the
+  // fast core passing over the airfoil) carries more lift.
+  const EulerReference low(cambered(), jet, 0.0, {512, 48, 50.0}, EulerDatum{false, -0.1});
+  EXPECT_EQ(low.yS(), -0.1);
+  EXPECT_GT(low.cl(1.0), coarse.cl(1.0) * 1.02);
+}
+
+TEST(EulerReferenceJet, SymmetricAirfoilInASymmetricJetIsAntisymmetricInAlpha) {
+  const HeadwindProfile jet = HeadwindProfile::gaussian(1.0, 1.0, 1.0);
+  const EulerReference zero(symmetric(), jet, 0.0, {256, 48, 50.0});
+  EXPECT_NEAR(zero.cl(1.0), 0.0, 1e-12);
+  EXPECT_NEAR(zero.yS(), 0.0, 1e-12);
+  // The onset is rotated about the normalised origin, which for the symmetric
+  // airfoil lies on its axis: Cl(-alpha) = -Cl(alpha), y_s(-alpha) = -y_s(alpha).
+  const EulerReference up(symmetric(), jet, 4.0 * kDeg, {256, 48, 50.0});
+  const EulerReference down(symmetric(), jet, -4.0 * kDeg, {256, 48, 50.0});
+  EXPECT_GT(up.cl(1.0), 1.0);
+  EXPECT_NEAR(up.cl(1.0), -down.cl(1.0), 1e-10);
+  EXPECT_NEAR(up.yS(), -down.yS(), 1e-10);
 }
 
 }  // namespace
