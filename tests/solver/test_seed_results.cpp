@@ -7,7 +7,7 @@
 // recorded against the Euler solver, not the print. Where we do not reproduce
 // the seed's jets of Figs. 5.8-5.10 or the Fig. 5.14 linear downdraft, the
 // expected value stays the seed's and the test asserts the documented gap, so a
-// further drift either way fails.
+// further drift either way fails (README.md, "Accuracy").
 #include <gtest/gtest.h>
 
 #include <fstream>
