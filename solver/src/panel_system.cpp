@@ -34,6 +34,15 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
     S(n - 1, n - 1) = -1.0;
   }
   source_lu_.compute(S);
+  // Source solution of a unit onset along e_n (normal to the zero-lift line)
+  // and its trailing-edge speed sum, for the Kutta-compatible split below.
+  {
+    Eigen::VectorXd r(n);
+    for (int i = 0; i < n; ++i) r[i] = -dot(en_, g.normal(i));
+    if (cusped_) r[n - 1] = 0.0;
+    sigma_normal_ = source_lu_.solve(r);
+    kutta_normal_ = dot(en_, g.tangent(0)) + dot(en_, g.tangent(n - 1)) + (m_.It.row(0) + m_.It.row(n - 1)).dot(sigma_normal_);
+  }
   // Vortex normal influence D^n = -I^t; Kutta row: D^t_1j + D^t_Nj = I^n_1j + I^n_Nj.
   Eigen::MatrixXd D = -m_.It;
   D.row(n - 1) = m_.In.row(0) + m_.In.row(n - 1);
@@ -59,13 +68,54 @@ double panel_system::normal_flux_excess(const std::vector<vec2>& v0) const {
   return flux / length;
 }
 
-Eigen::VectorXd panel_system::solve_sources(const std::vector<vec2>& v0) const {
+Eigen::VectorXd panel_system::split_sources(const std::vector<vec2>& v0, double& shift) const {
   const int n = g_.size();
   Eigen::VectorXd r(n);
   const double excess = normal_flux_excess(v0);
   for (int i = 0; i < n; ++i) r[i] = -dot(v0[i], et_) * dot(et_, g_.normal(i)) - excess;
   if (cusped_) r[n - 1] = 0.0;
-  return source_lu_.solve(r);
+  Eigen::VectorXd sigma = source_lu_.solve(r);
+  // Kutta-compatible split. The part of the onset along the zero-lift line
+  // makes no lift and its flow around the body (sources only, no circulation)
+  // leaves the trailing edge smoothly -- but only when that part is uniform.
+  // When it varies (shear, jets), the source-only flow turns around the
+  // trailing edge with a velocity singularity (r^-1/2 at a cusp, r^-0.47 at
+  // 18 deg), and the vortex system must cancel it through the Kutta row. Two
+  // singular fields, each poorly resolved by constant-strength panels near the
+  // edge, cancel with an O(1) error that does not shrink with refinement
+  // (the Joukowski linear-shear lift increment converged 6-10 % off). So the
+  // non-uniform part's trailing-edge mismatch is removed from the source system
+  // by moving a uniform onset shift * e_n from the vortex system to it, with
+  // shift chosen so that the source flow's two trailing-edge speeds cancel
+  // (their sum is zero). e_n is uniform and divergence-free, so both systems
+  // stay solvable and their sum is still -V0 . n; for a uniform onset shift = 0
+  // and the dissertation's split is unchanged. The mean onset is taken out first
+  // so that a uniform onset keeps exactly the dissertation's split (its own
+  // small discrete Kutta residual is a discretisation error of order 1/N).
+  vec2 mean{0.0, 0.0};
+  double length = 0.0;
+  for (int i = 0; i < n; ++i) {
+    mean.x += v0[i].x * g_.length[i];
+    mean.y += v0[i].y * g_.length[i];
+    length += g_.length[i];
+  }
+  mean = {mean.x / length, mean.y / length};
+  Eigen::VectorXd rm(n);
+  for (int i = 0; i < n; ++i) rm[i] = -dot(mean, et_) * dot(et_, g_.normal(i));
+  if (cusped_) rm[n - 1] = 0.0;
+  const Eigen::VectorXd sigma_varying = sigma - source_lu_.solve(rm);
+  const auto along = [&](int i) { return dot(v0[i], et_) - dot(mean, et_); };
+  const int a = 0, b = n - 1;
+  const double k = along(a) * dot(et_, g_.tangent(a)) + along(b) * dot(et_, g_.tangent(b)) +
+                   (m_.It.row(a) + m_.It.row(b)).dot(sigma_varying);
+  shift = std::abs(kutta_normal_) > 0.0 ? -k / kutta_normal_ : 0.0;
+  sigma += shift * sigma_normal_;
+  return sigma;
+}
+
+Eigen::VectorXd panel_system::solve_sources(const std::vector<vec2>& v0) const {
+  double shift = 0.0;
+  return split_sources(v0, shift);
 }
 
 Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
@@ -74,8 +124,10 @@ Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const 
   const bool has_extra = !extra.empty();
   Eigen::VectorXd r(n);
   const double excess = normal_flux_excess(v0);
+  double shift = 0.0;  // the uniform onset moved to the source system (split_sources)
+  split_sources(v0, shift);
   for (int i = 0; i < n - 1; ++i) {
-    r[i] = -dot(v0[i], en_) * dot(en_, g_.normal(i)) + excess;
+    r[i] = -(dot(v0[i], en_) - shift) * dot(en_, g_.normal(i)) + excess;
     if (has_extra) r[i] -= dot(extra[i], g_.normal(i));
   }
   // Kutta (eq. 4.8): V_s(1) + V_s(N) = 0 with the full onset velocity.

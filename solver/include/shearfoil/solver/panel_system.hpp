@@ -23,8 +23,15 @@ class panel_system {
   // positive camber). Throws std::runtime_error when a matrix is singular.
   panel_system(const panel_geometry& g, double zero_lift_angle);
 
-  // Source strengths for onset velocities v0 at the control points (eq. 2.20).
+  // Source strengths for onset velocities v0 at the control points (eq. 2.20),
+  // with the Kutta-compatible split of split_sources().
   Eigen::VectorXd solve_sources(const std::vector<vec2>& v0) const;
+  // The same, and the uniform onset speed `shift` (along e_n, normal to the
+  // zero-lift line) moved from the vortex to the source system so that the
+  // source-only flow of a non-uniform onset leaves the trailing edge with equal
+  // speeds on both sides. Zero for a uniform onset. solve_vortices() applies the
+  // same shift, so the two right-hand sides still sum to -V0 . n.
+  Eigen::VectorXd split_sources(const std::vector<vec2>& v0, double& shift) const;
   // Vortex strengths (eq. 2.21 with Kutta row 4.8); `extra` is the velocity of
   // the perturbation vorticity at the control points (empty for none).
   Eigen::VectorXd solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
@@ -50,6 +57,8 @@ class panel_system {
   influence_matrices m_;
   Eigen::PartialPivLU<Eigen::MatrixXd> source_lu_, vortex_lu_;
   vec2 et_, en_;  // unit vectors along and normal to the zero-lift line
+  Eigen::VectorXd sigma_normal_;  // sources of a unit onset along en_
+  double kutta_normal_ = 0.0;     // their trailing-edge speed sum (Kutta row)
   bool cusped_ = false;
 };
 
