@@ -3,6 +3,7 @@
 add_library(shearfoil_test_support STATIC
   joukowski_exact.cpp
   shear_exact.cpp
+  karman_trefftz_exact.cpp
 )
 target_include_directories(shearfoil_test_support PUBLIC "${PROJECT_SOURCE_DIR}/tests")
 target_compile_features(shearfoil_test_support PUBLIC cxx_std_20)

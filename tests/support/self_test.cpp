@@ -4,18 +4,22 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <vector>
 
 #include "support/joukowski_exact.hpp"
+#include "support/karman_trefftz_exact.hpp"
 #include "support/shear_exact.hpp"
 
 namespace {
 
 using shearfoil::testing::cplx;
 using shearfoil::testing::JoukowskiExact;
+using shearfoil::testing::KarmanTrefftzExact;
+using shearfoil::testing::KarmanTrefftzShearExact;
 using shearfoil::testing::LinearShearExact;
 using shearfoil::testing::PressureForces;
 using shearfoil::testing::Side;
@@ -420,6 +424,106 @@ TEST(supportLinearShear, LiftStructureInShear) {
     std::printf("  [exact] x_up=%6.1f  Y_dividing=%.6f  U_s=%.6f  Cl(Q=Uref=U_s)=%.6f\n", xu,
                 lin.stagnationStreamlineY(xu), us, lin.pressureForces(us, us).cl);
   }
+}
+
+// ------------------------------------------------------- Karman-Trefftz --
+
+// With exponent 2 the Karman-Trefftz map is the Joukowski map: the two
+// classes, written independently (closed-form Joukowski formulas and Fourier
+// series of the whole onset, against the general map, tanh-sinh quadrature
+// and the closed-form harmonic extension of the map's singular part), agree.
+TEST(supportKarmanTrefftz, ExponentTwoIsTheJoukowskiAirfoil) {
+  for (const auto& [xz, yz, a] : {std::array<double, 3>{-0.092376, 0.0, 1.092376}, {-0.05, 0.05, 0.5}}) {
+    const KarmanTrefftzExact kt(xz, yz, a, 2.0);
+    const JoukowskiExact j(xz, yz, a);
+    EXPECT_NEAR(kt.chordZ(), j.chordZ(), 1e-13 * j.chordZ());
+    EXPECT_NEAR(kt.areaNormalised(), j.areaNormalised(), 1e-13);
+    for (double t = 0.05; t < 6.28; t += 0.37) {
+      const Vec2 p = kt.surface(t), q = j.surface(t);
+      EXPECT_NEAR(p.x, q.x, 1e-14);
+      EXPECT_NEAR(p.y, q.y, 1e-14);
+      EXPECT_NEAR(kt.tangentialVelocity(t, 0.1), j.tangentialVelocity(t, 0.1), 1e-13);
+    }
+    for (double al : {-5.0, 0.0, 4.0, 10.0}) {
+      EXPECT_NEAR(kt.integratePressure(al * kDeg).cl, j.cl(al * kDeg), 1e-12);
+      for (double k : {-0.5, 0.2}) {
+        const KarmanTrefftzShearExact s(kt, 1.0, k, al * kDeg);
+        const LinearShearExact e(j, 1.0, k, al * kDeg);
+        for (double t = 0.05; t < 6.28; t += 0.37)
+          EXPECT_NEAR(s.tangentialVelocity(t), e.tangentialVelocity(t), 1e-9);
+        EXPECT_NEAR(s.pressureForces(1.0, 1.0).cl, e.pressureForces(1.0, 1.0).cl, 1e-9);
+        EXPECT_NEAR(s.circulation(), e.circulation(), 1e-10);
+      }
+    }
+  }
+}
+
+TEST(supportKarmanTrefftz, FiniteTrailingEdgeAngleGeometry) {
+  const KarmanTrefftzExact kt(-0.092376, 0.0, 1.092376, 1.9);
+  EXPECT_NEAR(kt.trailingEdgeAngle(), 18.0 * kDeg, 1e-14);
+  // The two surfaces leave the trailing edge at +-tau/2 (symmetric section):
+  // chord from the TE to a point at distance h along each surface.
+  for (double d : {1e-4, -1e-4}) {
+    const Vec2 p = kt.surface(kt.thetaTE() + d);
+    EXPECT_NEAR(std::atan2(std::abs(p.y), 1.0 - p.x), 9.0 * kDeg, 0.05 * 9.0 * kDeg);
+  }
+  // Leading edge at X = 0, trailing edge at (1, 0); inverse map round trip.
+  EXPECT_NEAR(kt.leadingEdge().x, 0.0, 1e-13);
+  for (double t = 0.05; t < 6.28; t += 0.29) {
+    const Vec2 p = kt.surface(t);
+    const cplx z = kt.zetaFromNormalised(cplx(p.x, p.y));
+    EXPECT_NEAR(std::abs(z - kt.zeta(t)), 0.0, 1e-12);
+    EXPECT_GE(p.x, -1e-14);
+    EXPECT_LE(p.x, 1.0 + 1e-14);
+  }
+  // Area by quadrature against a dense polygon.
+  double area = 0.0;
+  const int m = 200000;
+  for (int j = 0; j < m; ++j) {
+    const Vec2 p = kt.surface(kt.thetaTE() + 2.0 * kPi * j / m), q = kt.surface(kt.thetaTE() + 2.0 * kPi * (j + 1) / m);
+    area += 0.5 * (p.x * q.y - q.x * p.y);
+  }
+  EXPECT_NEAR(kt.areaNormalised(), area, 1e-9);
+}
+
+TEST(supportKarmanTrefftz, UniformFlowLiftAndStagnantTrailingEdge) {
+  for (double yz : {0.0, 0.05}) {
+    const KarmanTrefftzExact kt(-0.092376, yz, 1.092376, 1.9);
+    for (double al : {-5.0, 0.0, 4.0, 10.0}) {
+      const PressureForces f = kt.integratePressure(al * kDeg);
+      EXPECT_NEAR(f.cl, kt.cl(al * kDeg), 1e-12);
+      EXPECT_NEAR(f.cd, 0.0, 1e-12);
+      // Stagnation at a finite-angle trailing edge: v_t ~ |delta|^(2 - n).
+      const double v1 = std::abs(kt.tangentialVelocity(kt.thetaTE() + 1e-4, al * kDeg));
+      const double v2 = std::abs(kt.tangentialVelocity(kt.thetaTE() + 1e-8, al * kDeg));
+      EXPECT_NEAR(std::log(v1 / v2) / std::log(1e4), 2.0 - 1.9, 0.01);
+    }
+  }
+}
+
+TEST(supportKarmanTrefftz, LinearShearBoundaryKuttaCirculationAndDrag) {
+  for (double yz : {0.0, 0.05}) {
+    const KarmanTrefftzExact kt(-0.092376, yz, 1.092376, 1.9);
+    for (double al : {-5.0, 0.0, 10.0})
+      for (double k : {-0.5, 0.2, 0.5}) {
+        const KarmanTrefftzShearExact s(kt, 1.0, k, al * kDeg);
+        for (double t = 0.001; t < 6.28; t += 0.0137) ASSERT_NEAR(s.boundaryResidual(t), 0.0, 1e-13) << t;
+        EXPECT_NEAR(s.dPsiDrho(kt.thetaTE()), 0.0, 1e-14);
+        EXPECT_NEAR(s.circulation(), s.circulationLineIntegral(), 1e-11);
+        const PressureForces f = s.pressureForces(1.0, 1.0);
+        EXPECT_NEAR(f.cd, 0.0, 1e-11);
+        // Fourier convergence: half the nodes changes the lift by < 1e-9.
+        EXPECT_NEAR(KarmanTrefftzShearExact(kt, 1.0, k, al * kDeg, 1024).pressureForces(1.0, 1.0).cl, f.cl, 1e-8);
+        // Zero shear: the uniform-flow solution.
+        if (k == 0.2) {
+          EXPECT_NEAR(KarmanTrefftzShearExact(kt, 1.0, 0.0, al * kDeg).pressureForces(1.0, 1.0).cl, kt.cl(al * kDeg),
+                      1e-11);
+        }
+      }
+  }
+  const KarmanTrefftzExact sym(-0.092376, 0.0, 1.092376, 1.9);
+  report("KT n=1.9 Cl(alpha 4, uniform)", sym.cl(4.0 * kDeg));
+  report("KT n=1.9 shear increment (alpha 0, k 0.2)", KarmanTrefftzShearExact(sym, 1.0, 0.2, 0.0).pressureForces(1, 1).cl);
 }
 
 }  // namespace
