@@ -1,13 +1,15 @@
 // Validation against exact solutions by conformal mapping (tests/support):
-// Joukowski airfoils in uniform flow and in linear shear (constant vorticity,
+// Joukowski and Karman-Trefftz airfoils in uniform flow and in linear shear (constant vorticity,
 // so the perturbation is irrotational and the mapping solves it exactly).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <numbers>
 
 #include "shearfoil/solver.hpp"
 #include "support/joukowski_exact.hpp"
+#include "support/karman_trefftz_exact.hpp"
 #include "support/shear_exact.hpp"
 
 using namespace shearfoil::solver;
@@ -88,34 +90,89 @@ TEST_P(UniformJoukowski, ErrorFallsAsPanelsAreRefined) {
 INSTANTIATE_TEST_SUITE_P(Seed, UniformJoukowski, ::testing::Values(symmetric10, cambered4),
                          [](const auto& info) { return info.param.yz == 0.0 ? "Symmetric10deg" : "Cambered4deg"; });
 
+// The lift that linear shear adds, Cl(K) - Cl(0) with U = U0 + K n and Cl on
+// U0, against the exact conformal-mapping solutions: cusped (Joukowski) and
+// finite-angle (Karman-Trefftz, tau = 18 deg, given to the solver as
+// coordinates) trailing edges. The tolerance is relative to the increment and
+// follows the measured convergence (largest error over these cases: 0.63 % at
+// 100, 0.28 % at 200, 0.19 % at 400 panels).
+enum class shear_foil { symmetric_joukowski, cambered_joukowski, karman_trefftz };
 struct shear_setup {
-  setup foil;
-  double U0, k;
+  shear_foil foil;
+  double alpha_deg, k;
   const char* name;
 };
-class LinearShearJoukowski : public ::testing::TestWithParam<shear_setup> {};
 
-TEST_P(LinearShearJoukowski, LiftAndCpMatchTheConformalMappingSolution) {
+airfoil shear_airfoil(shear_foil f) {
+  switch (f) {
+    case shear_foil::symmetric_joukowski: return joukowski{{-0.092376, 0.0}, 1.092376};
+    case shear_foil::cambered_joukowski: return joukowski{{-0.05, 0.05}, 0.5};
+    case shear_foil::karman_trefftz: {
+      coordinates c;
+      for (const ex::Vec2 p : ex::KarmanTrefftzExact(-0.092376, 0.0, 1.092376, 1.9).seligPoints(400))
+        c.points.push_back({p.x, p.y});
+      return c;
+    }
+  }
+  return {};
+}
+
+double exact_increment(const shear_setup& s) {
+  const double a = s.alpha_deg * deg;
+  if (s.foil == shear_foil::karman_trefftz) {
+    const ex::KarmanTrefftzExact f(-0.092376, 0.0, 1.092376, 1.9);
+    return ex::KarmanTrefftzShearExact(f, 1.0, s.k, a).pressureForces(1.0, 1.0).cl - f.cl(a);
+  }
+  const ex::JoukowskiExact f = s.foil == shear_foil::symmetric_joukowski ? ex::JoukowskiExact(-0.092376, 0.0, 1.092376)
+                                                                          : ex::JoukowskiExact(-0.05, 0.05, 0.5);
+  return ex::LinearShearExact(f, 1.0, s.k, a).pressureForces(1.0, 1.0).cl - f.cl(a);
+}
+
+class LinearShearIncrement : public ::testing::TestWithParam<shear_setup> {};
+
+TEST_P(LinearShearIncrement, LiftAddedByShearMatchesTheExactSolution) {
   const shear_setup s = GetParam();
-  const ex::JoukowskiExact foil(s.foil.xz, s.foil.yz, s.foil.a);
-  const ex::LinearShearExact exact(foil, s.U0, s.k, s.foil.alpha_deg * deg);
-  solve_case c;
-  c.shape = joukowski{{s.foil.xz, s.foil.yz}, s.foil.a};
-  c.alpha_deg = s.foil.alpha_deg;
-  c.onset = linear_shear{s.U0, s.k};
-  c.cp_reference = reference{false, s.U0};  // lift referred to U0 (the head cancels)
-  const solve_result r = solve(c);
-  ASSERT_EQ(r.status, solve_status::ok) << r.message;
-  EXPECT_EQ(r.iterations, 1);  // constant vorticity: no iteration
-  const ex::PressureForces f = exact.pressureForces(r.u_upstream, s.U0);
-  EXPECT_NEAR(r.cl, f.cl, 0.01 * std::max(1.0, std::abs(f.cl))) << "exact " << f.cl;
-  EXPECT_LT(cp_error(r, [&](ex::Vec2 p) { return exact.cpNearest(p, r.u_upstream, s.U0); }), 0.03);
+  const double exact = exact_increment(s);
+  for (const auto& [panels, tolerance] : {std::pair{100, 0.007}, std::pair{200, 0.0035}, std::pair{400, 0.0025}}) {
+    solve_case c;
+    c.shape = shear_airfoil(s.foil);
+    c.panels.lower = c.panels.upper = panels / 2;
+    c.alpha_deg = s.alpha_deg;
+    c.cp_reference = reference{false, 1.0};  // lift referred to U0 (the head cancels)
+    const solve_result r0 = solve(c);
+    c.onset = linear_shear{1.0, s.k};
+    const solve_result r = solve(c);
+    ASSERT_EQ(r.status, solve_status::ok) << r.message;
+    ASSERT_EQ(r0.status, solve_status::ok) << r0.message;
+    EXPECT_EQ(r.iterations, 1);  // constant vorticity: no iteration
+    EXPECT_NEAR((r.cl - r0.cl) / exact, 1.0, tolerance) << panels << " panels, exact increment " << exact;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Exact, LinearShearJoukowski,
-    ::testing::Values(shear_setup{{-0.092376, 0.0, 1.092376, 0.0}, 1.0, 0.5, "SymmetricK05"},
-                      shear_setup{{-0.092376, 0.0, 1.092376, 0.0}, 1.0, -0.5, "SymmetricKm05"},
-                      shear_setup{{-0.092376, 0.0, 1.092376, 6.0}, 1.0, 0.3, "Symmetric6degK03"},
-                      shear_setup{{-0.05, 0.05, 0.5, 4.0}, 5.26, 1.0, "Cambered4degK1"}),
+    Exact, LinearShearIncrement,
+    ::testing::Values(shear_setup{shear_foil::symmetric_joukowski, 0.0, 0.2, "SymmetricK02"},
+                      shear_setup{shear_foil::symmetric_joukowski, 0.0, -0.5, "SymmetricKm05"},
+                      shear_setup{shear_foil::symmetric_joukowski, -5.0, 0.5, "SymmetricMinus5degK05"},
+                      shear_setup{shear_foil::symmetric_joukowski, 5.0, -0.2, "Symmetric5degKm02"},
+                      shear_setup{shear_foil::symmetric_joukowski, 5.0, 0.5, "Symmetric5degK05"},
+                      shear_setup{shear_foil::cambered_joukowski, -5.0, -0.5, "CamberedMinus5degKm05"},
+                      shear_setup{shear_foil::cambered_joukowski, 0.0, 0.5, "Cambered0degK05"},
+                      shear_setup{shear_foil::karman_trefftz, 0.0, 0.2, "KarmanTrefftz18degK02"},
+                      shear_setup{shear_foil::karman_trefftz, 0.0, -0.5, "KarmanTrefftz18degKm05"}),
     [](const auto& info) { return info.param.name; });
+
+// Surface Cp in linear shear against the exact solution (Cp on U0, total head
+// of the body streamline).
+TEST(LinearShearJoukowskiCp, WithinThreeHundredthsAt100Panels) {
+  const ex::JoukowskiExact foil(-0.05, 0.05, 0.5);
+  const ex::LinearShearExact exact(foil, 5.26, 1.0, 4.0 * deg);
+  solve_case c;
+  c.shape = joukowski{{-0.05, 0.05}, 0.5};
+  c.alpha_deg = 4.0;
+  c.onset = linear_shear{5.26, 1.0};
+  c.cp_reference = reference{false, 5.26};
+  const solve_result r = solve(c);
+  ASSERT_EQ(r.status, solve_status::ok) << r.message;
+  EXPECT_LT(cp_error(r, [&](ex::Vec2 p) { return exact.cpNearest(p, r.u_upstream, 5.26); }), 0.03);
+}
