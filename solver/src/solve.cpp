@@ -190,7 +190,10 @@ std::string validate(const solve_case& c) {
   const auto& p = c.panels;
   if (p.lower < 2 || p.upper < 2) return "panels: need at least 2 panels on each surface";
   if (p.lower + p.upper > 2000) return "panels: at most 2000 panels";
-  if (!(p.control_point > 0.5 && p.control_point <= 1.0)) return "control_point: must satisfy 0.5 < RCP <= 1";
+  // RCP = 1 puts the control point on the node shared with the next panel,
+  // where the self term ln(x/(l - x)) of Appendix B and the neighbour's
+  // tangential influence are logarithmically infinite: no system to solve.
+  if (!(p.control_point > 0.5 && p.control_point < 1.0)) return "control_point: must satisfy 0.5 < RCP < 1";
   if (!std::isfinite(c.alpha_deg) || std::abs(c.alpha_deg) > 90.0) return "alpha_deg: must be finite, |alpha| <= 90";
   std::string e = std::visit(
       [](const auto& h) -> std::string {

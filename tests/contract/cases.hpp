@@ -94,7 +94,7 @@ inline std::vector<json> valid_cases() {
                    {"domain", {{"grid", 21}}}};
   out.push_back(lednicer);
   out.push_back(json::parse(R"({
-    "airfoil": {"type": "naca4", "code": "0012"}, "panels": 4, "control_point": 1,
+    "airfoil": {"type": "naca4", "code": "0012"}, "panels": 4, "control_point": 0.99,
     "alpha_deg": 30, "onset": {"type": "uniform", "speed": 10000},
     "domain": {"size": 100, "grid": 5}, "iteration": {"max": 1, "tolerance": 1},
     "reference": "stagnation_streamline", "output": {"field": false}, "priority": -100})"));

@@ -180,7 +180,7 @@ TEST_F(Cli, BadInputIsOneLineNamingFieldAndRule) {
        "shearfoil: invalid case: /panels: must be an even integer between 4 and 2000"},
       {"absurd panels", R"({"panels": 1000000000})",
        "shearfoil: invalid case: /panels: must be an even integer between 4 and 2000"},
-      {"RCP at 0.5", R"({"control_point": 0.5})", "shearfoil: invalid case: /control_point: must be > 0.5 and ≤ 1"},
+      {"RCP at 0.5", R"({"control_point": 0.5})", "shearfoil: invalid case: /control_point: must be > 0.5 and < 1"},
       {"negative speed", R"({"onset": {"speed": -10}})",
        "shearfoil: invalid case: /onset/speed: must be > 0 and ≤ 10000"},
       {"grid too large", R"({"domain": {"grid": 641}})",

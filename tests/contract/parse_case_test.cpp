@@ -273,10 +273,10 @@ TEST(ParseCaseBadInput, PanelSplit) {
 }
 
 TEST(ParseCaseBadInput, ControlPointAtOrBelowHalf) {
-  for (double rcp : {0.5, 0.3, 0.0, -1.0, 1.0001, 2.0})
-    expect_one_error(errors_with({{"control_point", rcp}}), "/control_point", "must be > 0.5 and ≤ 1");
+  for (double rcp : {0.5, 0.3, 0.0, -1.0, 1.0, 1.0001, 2.0})
+    expect_one_error(errors_with({{"control_point", rcp}}), "/control_point", "must be > 0.5 and < 1");
   EXPECT_TRUE(errors_with({{"control_point", 0.5000001}}).empty());
-  EXPECT_TRUE(errors_with({{"control_point", 1}}).empty());
+  EXPECT_TRUE(errors_with({{"control_point", 0.9999999}}).empty());
 }
 
 TEST(ParseCaseBadInput, NegativeSpeed) {

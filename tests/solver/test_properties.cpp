@@ -160,7 +160,7 @@ TEST(Properties, ExtremeButValidInputsGiveFiniteNumbersOrAStatus) {
   cases.push_back(naca(0, 0, 0.12, 30, 2, 2));
   cases.push_back(naca(0.09, 0.9, 0.5, -30, 3, 5));
   solve_case fine = naca(0, 0, 0.01, 0, 500, 500);
-  fine.panels.control_point = 1.0;
+  fine.panels.control_point = 0.99;
   cases.push_back(fine);
   solve_case fast = naca(0.02, 0.4, 0.12, 4);
   fast.onset = uniform_flow{1e4};
@@ -187,6 +187,8 @@ TEST(Properties, ExtremeButValidInputsGiveFiniteNumbersOrAStatus) {
 TEST(Properties, ValidationNamesTheField) {
   solve_case c;
   c.panels.control_point = 0.5;
+  EXPECT_EQ(validate(c).rfind("control_point", 0), 0u);
+  c.panels.control_point = 1.0;  // control points on the nodes: rejected
   EXPECT_EQ(validate(c).rfind("control_point", 0), 0u);
   c = solve_case{};
   c.onset = uniform_flow{-1.0};

@@ -59,7 +59,7 @@ struct paneling {
   int upper = 50;
   int lower = 50;
   double control_point = 0.6;  // RCP: control point at this fraction of each
-                               // panel from its leading-edge end; 0.5 < RCP <= 1
+                               // panel from its leading-edge end; 0.5 < RCP < 1
 };
 
 // ---------------------------------------------------------------- onset flow
