@@ -6,6 +6,15 @@
 // speed on the two trailing-edge panels (eq. 4.8). Both matrices are LU
 // factorised (partial pivoting) once and reused by every iteration.
 //
+// Deviation from the dissertation, for non-uniform onsets only: a uniform
+// onset along the normal to the zero-lift line is moved from the vortex to the
+// source system so that the source-only flow leaves the trailing edge smoothly
+// (equal trailing-edge speeds); see split_sources(). Without it the two
+// systems carry opposite trailing-edge singularities that constant-strength
+// panels cancel only to O(1), and the lift that linear shear adds converged
+// 4-10 % away from the exact value. Uniform onsets are solved exactly as the
+// dissertation does.
+//
 // Unknowns are the seed's sigma/2pi and gamma/2pi.
 #pragma once
 
