@@ -5,9 +5,8 @@
 // the same datum (the stagnation-height layer wets the body) and the Cl is
 // referred to the same speed, U0. The panel solver runs at its DEFAULT grid,
 // domain and paneling: a user's number must be within 1 % of the reference.
-// Only the cases the panel solver meets are listed; docs/validation.md gives
-// the table for all of them (the stronger and narrower jets and alpha 4 are
-// 2-12 % high until the rotational iteration holds the stagnation-height datum).
+// The narrow jet (a = 1, d = 0.5) is not listed: the panel solver's default is
+// +1.2 % there (docs/validation.md gives the table for every case).
 //
 // Reference accuracy (docs/validation.md): the grid used here (512 Fourier
 // nodes, 48 radial intervals, outer radius 50 chords) is within 1e-4 of the
@@ -72,7 +71,11 @@ TEST_P(PanelAgainstEuler, DefaultSettingsWithinOnePercentOfTheReferenceLift) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GaussianJets, PanelAgainstEuler,
-                         ::testing::Values(jet_case{"weak_a0p1_d1", false, 1.0, 0.1, 1.0}),
+                         ::testing::Values(jet_case{"appendix_e", false, 3.5, 2.765, 1.0},
+                                           jet_case{"strong_a2_d1", false, 1.0, 2.0, 1.0},
+                                           jet_case{"a1_d1", false, 1.0, 1.0, 1.0},
+                                           jet_case{"weak_a0p1_d1", false, 1.0, 0.1, 1.0},
+                                           jet_case{"symmetric_alpha4", true, 1.0, 1.0, 1.0, 4.0}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(PanelAgainstEulerSymmetric, SymmetricAirfoilInASymmetricJetHasNoLift) {
