@@ -122,7 +122,29 @@ airfoil_nodes make_joukowski(const joukowski& j, int lower, int upper) {
   return a;
 }
 
-airfoil_nodes make_from_coordinates(const coordinates& c, int lower, int upper) {
+// Inverse of a monotone function on [a, b] by bisection: the t with f(t) = v,
+// f(a) <= v <= f(b).
+template <class F>
+double monotone_inverse(F f, double v, double a, double b) {
+  for (int i = 0; i < 60; ++i) {
+    const double m = 0.5 * (a + b);
+    (f(m) < v ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+// The contour of user coordinates as a parametric cubic spline r(s) through
+// the given points, s their cumulative chord length (Selig order: s = 0 at the
+// trailing edge on the upper side, s_le at the leading edge, s_end back at the
+// trailing edge on the lower side), in the frame of the file.
+struct coordinate_contour {
+  cubic_spline x, y;
+  double s_le = 0.0, s_end = 0.0;
+  vec2 te, le;
+  vec2 at(double s) const { return {x(s), y(s)}; }
+};
+
+coordinate_contour spline_coordinates(const coordinates& c) {
   std::vector<vec2> p;
   for (const vec2& q : c.points) {
     if (!std::isfinite(q.x) || !std::isfinite(q.y)) throw std::invalid_argument("airfoil.points: values must be finite");
@@ -130,11 +152,11 @@ airfoil_nodes make_from_coordinates(const coordinates& c, int lower, int upper) 
     p.push_back(q);
   }
   if (p.size() < 5) throw std::invalid_argument("airfoil.points: need at least 5 distinct points");
-  // Close an open trailing edge at the midpoint of its two end points.
+  // The trailing edge is the midpoint of the two end points. An open trailing
+  // edge stays open in the spline (the shape as given, whose mean line ends
+  // there); only the end nodes of the paneling are moved onto it, as the
+  // built-in NACA sections close their open trailing edge.
   const vec2 te{0.5 * (p.front().x + p.back().x), 0.5 * (p.front().y + p.back().y)};
-  p.front() = te;
-  p.back() = te;
-  // Parametric spline by cumulative chord length.
   std::vector<double> s(p.size(), 0.0), xs(p.size()), ys(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     xs[i] = p[i].x;
@@ -143,62 +165,195 @@ airfoil_nodes make_from_coordinates(const coordinates& c, int lower, int upper) 
   }
   for (std::size_t i = 1; i < s.size(); ++i)
     if (!(s[i] > s[i - 1])) throw std::invalid_argument("airfoil.points: repeated points");
-  cubic_spline sx(s, xs), sy(s, ys);
-  // Leading edge: the spline point farthest from the trailing edge.
-  auto neg_dist = [&](double t) { return -std::hypot(sx(t) - te.x, sy(t) - te.y); };
+  coordinate_contour k{cubic_spline(s, xs), cubic_spline(s, ys), 0.0, s.back(), te, {}};
+  // Leading edge: the contour point farthest from the trailing edge, where the
+  // surface is normal to the line from the trailing edge (as XFOIL's LEFIND).
+  auto neg_dist = [&](double t) { return -std::hypot(k.x(t) - te.x, k.y(t) - te.y); };
   std::size_t far = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (neg_dist(s[i]) < neg_dist(s[far])) far = i;
   const double lo = s[far > 0 ? far - 1 : 0], hi = s[std::min(far + 1, s.size() - 1)];
-  const double s_le = golden_min(neg_dist, lo, hi);
-  const vec2 le{sx(s_le), sy(s_le)};
-  const double chord = std::hypot(te.x - le.x, te.y - le.y);
-  if (!(chord > 1e-9)) throw std::invalid_argument("airfoil.points: degenerate (zero chord)");
-  // Normalise: translate LE to origin, rotate TE onto +x, scale chord to 1.
-  const double ang = std::atan2(te.y - le.y, te.x - le.x), ca = std::cos(ang), sa = std::sin(ang);
-  auto norm = [&](double t) {
-    const double dx = sx(t) - le.x, dy = sy(t) - le.y;
-    return vec2{(ca * dx + sa * dy) / chord, (-sa * dx + ca * dy) / chord};
+  k.s_le = golden_min(neg_dist, lo, hi);
+  k.le = k.at(k.s_le);
+  if (!(k.s_le > 0.0 && k.s_le < k.s_end)) throw std::invalid_argument("airfoil.points: no leading edge between the trailing-edge ends");
+  return k;
+}
+
+// Node parameters of one surface, from the leading edge (s_from) to the
+// trailing edge (s_to), with n panels: cosine spacing (eq. 4.5) in the
+// distance travelled along the chord line, u(s) = int |d xi/ds| ds, where
+// xi is the projection of r(s) - r_le onto the chord (0 at the leading edge,
+// 1 at the trailing edge). For a surface whose xi grows monotonically this is
+// exactly the cosine spacing in x/c of the built-in sections, so the nodes
+// cluster at both ends but the leading-edge panels follow the nose radius
+// (about sqrt(2 r_le) pi / 2n long) rather than shrinking as 1/n^2, which is
+// what cosine spacing in arc length does and what made the leading-edge Cp
+// oscillate. A stretch that runs backwards (a hooked surface) still counts,
+// through |d xi/ds|, so u is monotone and every part of the surface gets nodes.
+std::vector<double> surface_nodes(const coordinate_contour& k, double s_from, double s_to, int n) {
+  const double cx = k.te.x - k.le.x, cy = k.te.y - k.le.y, c2 = cx * cx + cy * cy;
+  auto xi = [&](double s) { return ((k.x(s) - k.le.x) * cx + (k.y(s) - k.le.y) * cy) / c2; };
+  // Tabulate u(s) on sub-intervals fine enough to hold at most one turning
+  // point of xi each; within one, u moves with |xi - xi(start)| exactly.
+  const int m = 4000;
+  std::vector<double> sm(m + 1), um(m + 1, 0.0);
+  for (int i = 0; i <= m; ++i) sm[i] = s_from + (s_to - s_from) * i / m;
+  for (int i = 1; i <= m; ++i) um[i] = um[i - 1] + std::abs(xi(sm[i]) - xi(sm[i - 1]));
+  if (!(um[m] > 0.0)) throw std::invalid_argument("airfoil.points: degenerate surface");
+  std::vector<double> out(n + 1);
+  out[0] = s_from;
+  out[n] = s_to;
+  int i = 0;
+  for (int j = 1; j < n; ++j) {
+    const double target = um[m] * cosine_fraction(j, n);
+    while (i + 1 < m && um[i + 1] < target) ++i;
+    const double s0 = sm[i], ds = sm[i + 1] - sm[i], x0 = xi(s0), u0 = um[i];
+    out[j] = s0 + ds * monotone_inverse([&](double f) { return u0 + std::abs(xi(s0 + ds * f) - x0); }, target, 0.0, 1.0);
+  }
+  return out;
+}
+
+// Thin-airfoil zero-lift angle of user coordinates (radians, in the frame
+// made by `frame`), computed as for the built-in NACA sections
+// (thin_airfoil_zero_lift_angle, ZLANGL) on a mean line rebuilt from the
+// surfaces. The NACA sections lay the half thickness off normal to the mean
+// line, so the mean line is where a normal to it meets the two surfaces at
+// equal distances; the midpoints of the two surfaces at equal chordwise
+// distance miss it by about the thickness times its slope times the camber
+// slope (0.04 deg of zero-lift angle for the NACA 2412). One corrector pass
+// takes the normals of that first mean line and moves each station to the
+// midpoint of where its normal meets the two surfaces (slid back along the
+// mean line to the station): 0.001 deg from the closed form for the 2412.
+// Repeating it does not converge near the nose, where a station closer to
+// the nose than the nose radius amplifies the slope error of its neighbours.
+// The mean line runs from its front end (its extension meets the contour at
+// the NACA nose point, x = 0, below the leading edge of the 2412) to the
+// trailing edge, the midpoint of the file's two end points; the stations are
+// at most 64 (cosine spacing, the last 6e-4 chord from the trailing edge),
+// because the thin-airfoil weight grows as 1/sqrt(1 - x) there and an open
+// trailing edge's two ends, offset by the gap times the camber slope, make
+// stations closer than that unreliable (0.05 deg off at 200 stations).
+template <class Frame>
+double coordinate_zero_lift_angle(const coordinate_contour& k, Frame frame) {
+  const vec2 le = frame(k.le), te = frame(k.te);
+  const double cx = te.x - le.x, cy = te.y - le.y, c2 = cx * cx + cy * cy;
+  // Chord-line coordinates: xi along (0 at le, 1 at te), eta normal (up).
+  auto local = [&](double s) {
+    const vec2 q = frame(k.at(s));
+    const double dx = q.x - le.x, dy = q.y - le.y;
+    return vec2{(dx * cx + dy * cy) / c2, (-dx * cy + dy * cx) / c2};
   };
+  // A surface as (xi, eta) samples from the leading to the trailing edge,
+  // fine enough that linear interpolation between them is far below the
+  // thin-airfoil model's own accuracy.
+  const int m = 4000;
+  auto sample = [&](double s_from, double s_to) {
+    std::vector<vec2> out(m + 1);
+    for (int i = 0; i <= m; ++i) {
+      const double f = 0.5 * (1.0 - std::cos(pi * i / m));
+      out[i] = local(s_from + (s_to - s_from) * f);
+    }
+    return out;
+  };
+  const std::vector<vec2> up = sample(k.s_le, 0.0), lo = sample(k.s_le, k.s_end);
+  // Where the ray p + t d, t > 0 (d a unit vector), meets the polyline (its
+  // last segment extended, as for eta_at); the hit nearest p. Returns false
+  // when it misses.
+  auto hit = [](const std::vector<vec2>& poly, vec2 p, vec2 d, vec2& q) {
+    double best = INFINITY;
+    for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
+      const vec2 a = poly[i], b = poly[i + 1];
+      const double ex = b.x - a.x, ey = b.y - a.y;
+      const double den = d.x * ey - d.y * ex;
+      if (den == 0.0) continue;
+      const double t = ((a.x - p.x) * ey - (a.y - p.y) * ex) / den;   // along d
+      const double u = ((a.x - p.x) * d.y - (a.y - p.y) * d.x) / den;  // along the segment
+      const bool last = i + 2 == poly.size();  // extended beyond the end (open trailing edge)
+      if (u >= 0.0 && (u <= 1.0 || last) && t > 0.0 && t < best) {
+        best = t;
+        q = {p.x + t * d.x, p.y + t * d.y};
+      }
+    }
+    return std::isfinite(best);
+  };
+  // The surface's eta at chordwise station x: the crossing nearest the
+  // trailing edge; beyond the surface's last point (an open trailing edge
+  // ends a little short of x = 1 on one side) its last segment is extended.
+  auto eta_at = [](const std::vector<vec2>& poly, double x) {
+    for (std::size_t i = poly.size() - 1; i-- > 0;) {
+      const double x0 = poly[i].x, x1 = poly[i + 1].x;
+      if ((x - x0) * (x - x1) <= 0.0 && x0 != x1) return poly[i].y + (poly[i + 1].y - poly[i].y) * (x - x0) / (x1 - x0);
+    }
+    const vec2 a = poly[poly.size() - 2], b = poly.back();
+    return b.y + (b.y - a.y) * (x - b.x) / (b.x - a.x);
+  };
+  const int nm = 64;
+  std::vector<vec2> mean(nm + 1);
+  for (int j = 1; j <= nm; ++j) {
+    const double x = cosine_fraction(j, nm);
+    mean[j] = {x, j == nm ? 0.0 : 0.5 * (eta_at(up, x) + eta_at(lo, x))};
+  }
+  // The mean line's front end: where its extension through the first two
+  // interior points meets the contour (for a NACA section, the nose point
+  // x = 0, which is not the leading edge farthest from the trailing edge).
+  auto front = [&]() {
+    const double dx = mean[1].x - mean[2].x, dy = mean[1].y - mean[2].y, dl = std::hypot(dx, dy);
+    vec2 qu, ql;
+    const bool hu = hit(up, mean[1], {dx / dl, dy / dl}, qu), hl = hit(lo, mean[1], {dx / dl, dy / dl}, ql);
+    if (hu && hl) return std::hypot(qu.x - mean[1].x, qu.y - mean[1].y) < std::hypot(ql.x - mean[1].x, ql.y - mean[1].y) ? qu : ql;
+    return hu ? qu : hl ? ql : vec2{0.0, 0.0};
+  };
+  mean[0] = front();
+  std::vector<vec2> corrected = mean;
+  for (int j = 1; j < nm; ++j) {
+    const double tx = mean[j + 1].x - mean[j - 1].x, ty = mean[j + 1].y - mean[j - 1].y, tl = std::hypot(tx, ty);
+    const vec2 nrm{-ty / tl, tx / tl};
+    vec2 qu, ql;
+    if (!hit(up, mean[j], nrm, qu) || !hit(lo, mean[j], {-nrm.x, -nrm.y}, ql)) continue;
+    const vec2 mid{0.5 * (qu.x + ql.x), 0.5 * (qu.y + ql.y)};
+    corrected[j] = {mean[j].x, mid.y + (mean[j].x - mid.x) * ty / tx};
+  }
+  mean = corrected;
+  mean[0] = front();
+  // Thin-airfoil angle on the mean line's own chord (front end to trailing
+  // edge), plus that chord's inclination in the frame.
+  const double mx = mean[nm].x - mean[0].x, my = mean[nm].y - mean[0].y, ml2 = mx * mx + my * my;
+  std::vector<double> xm, ym;
+  for (const vec2& q : mean) {
+    const double dx = q.x - mean[0].x, dy = q.y - mean[0].y;
+    xm.push_back((dx * mx + dy * my) / ml2);
+    ym.push_back((-dx * my + dy * mx) / ml2);
+  }
+  return thin_airfoil_zero_lift_angle(xm, ym) + std::atan2(cy, cx) + std::atan2(my, mx);
+}
+
+airfoil_nodes make_from_coordinates(const coordinates& c, int lower, int upper) {
+  const coordinate_contour k = spline_coordinates(c);
+  // The file's frame is kept: no rotation (the angle of attack is measured from
+  // the file's x axis, as in XFOIL), lengths divided by the chord |te - le|,
+  // and the trailing edge moved to (1, 0). A file already in chords with its
+  // trailing edge at (1, 0) is used as it is.
+  const double chord = std::hypot(k.te.x - k.le.x, k.te.y - k.le.y);
+  if (!(chord > 1e-9)) throw std::invalid_argument("airfoil.points: degenerate (zero chord)");
+  auto frame = [&](vec2 q) { return vec2{1.0 + (q.x - k.te.x) / chord, (q.y - k.te.y) / chord}; };
   // Selig order runs TE -> upper -> LE -> lower -> TE; the solver wants the
-  // reverse (TE -> lower -> LE -> upper -> TE). Arc length from the end.
-  const double s_end = s.back();
+  // reverse (TE -> lower -> LE -> upper -> TE).
+  const std::vector<double> s_low = surface_nodes(k, k.s_le, k.s_end, lower);
+  const std::vector<double> s_up = surface_nodes(k, k.s_le, 0.0, upper);
   airfoil_nodes a;
   a.lower = lower;
   a.upper = upper;
-  for (int k = 0; k <= lower; ++k) a.nodes.push_back(norm(s_end - (s_end - s_le) * cosine_fraction(k, lower)));
-  for (int k = 1; k <= upper; ++k) a.nodes.push_back(norm(s_le - s_le * cosine_fraction(k, upper)));
+  for (int j = lower; j >= 0; --j) a.nodes.push_back(frame(k.at(s_low[j])));
+  for (int j = 1; j <= upper; ++j) a.nodes.push_back(frame(k.at(s_up[j])));
   a.nodes.front() = {1.0, 0.0};
   a.nodes.back() = {1.0, 0.0};
-  a.nodes[lower] = {0.0, 0.0};
   // Orientation check: the upper surface (Selig's first half) must lie above.
   double area2 = 0.0;
   for (std::size_t i = 0; i + 1 < a.nodes.size(); ++i)
     area2 += a.nodes[i].x * a.nodes[i + 1].y - a.nodes[i + 1].x * a.nodes[i].y;
   if (area2 > 0.0)
     throw std::invalid_argument("airfoil.points: must be in Selig order (trailing edge, upper surface, leading edge, lower surface)");
-  // Mean line: sample both surfaces at cosine-spaced x and average.
-  const int m = 400;
-  std::vector<vec2> up, lowp;
-  for (int k = 0; k <= 4 * m; ++k) {
-    up.push_back(norm(s_le * cosine_fraction(k, 4 * m)));
-    lowp.push_back(norm(s_le + (s_end - s_le) * cosine_fraction(k, 4 * m)));
-  }
-  auto y_at = [](const std::vector<vec2>& pts, double x) {
-    // pts run from one end to the other; find the segment containing x nearest the LE side.
-    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-      const double x0 = pts[i].x, x1 = pts[i + 1].x;
-      if ((x - x0) * (x - x1) <= 0.0 && x0 != x1) return pts[i].y + (pts[i + 1].y - pts[i].y) * (x - x0) / (x1 - x0);
-    }
-    return 0.0;
-  };
-  std::vector<double> xm, ym;
-  for (int k = 0; k <= m; ++k) {
-    const double x = cosine_fraction(k, m);
-    xm.push_back(x);
-    ym.push_back(k == 0 || k == m ? 0.0 : 0.5 * (y_at(up, x) + y_at(lowp, x)));
-  }
-  a.zero_lift_angle = thin_airfoil_zero_lift_angle(xm, ym);
+  a.zero_lift_angle = coordinate_zero_lift_angle(k, frame);
   return a;
 }
 
