@@ -67,16 +67,16 @@ TEST(GeometryJoukowski, ChordAndZeroLiftMatchExactMapping) {
 
 TEST(GeometryCoordinates, RepanelledNacaKeepsShapeAndZeroLift) {
   // A NACA 2412 given as 161 Selig-ordered points, re-paneled to 100 panels.
-  // The leading edge of user coordinates is the point farthest from the
-  // trailing edge; for the 2412 it lies 0.0009 c below the NACA nose, so the
-  // chord line turns by ~0.05 deg and the zero-lift angle with it.
+  // The file's frame is kept and the mean line rebuilt normal to itself, so
+  // the zero-lift angle is the closed form's (tests/solver/test_coordinates.cpp
+  // compares whole solutions).
   const naca4 n{0.02, 0.4, 0.12, naca_trailing_edge::closed_form};
   const auto fine = make_airfoil(n, 80, 80);
   coordinates c;
   for (auto it = fine.nodes.rbegin(); it != fine.nodes.rend(); ++it) c.points.push_back(*it);  // Selig order
   const auto a = make_airfoil(c, 50, 50);
   ASSERT_EQ(a.nodes.size(), 101u);
-  EXPECT_NEAR(a.zero_lift_angle * 180 / pi, naca4_zero_lift_angle(n) * 180 / pi, 0.06);
+  EXPECT_NEAR(a.zero_lift_angle * 180 / pi, naca4_zero_lift_angle(n) * 180 / pi, 0.004);
   // A symmetric section has no zero-lift angle.
   const auto sym = make_airfoil(naca4{0.0, 0.0, 0.12, naca_trailing_edge::closed_form}, 80, 80);
   coordinates cs;
