@@ -1,7 +1,14 @@
 // parse_dat: Selig and Lednicer .dat text to points in Selig order, and errors
-// that name the line.
+// that name the line; a NACA 2412 written as .dat text, both ways, solves as
+// the built-in section does.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
 
 #include "contract/cases.hpp"
 #include "contract/case_json.hpp"
@@ -11,6 +18,62 @@ namespace {
 
 using server::parse_dat;
 using ::testing::HasSubstr;
+
+// NACA 2412 with the closed trailing edge (quartic coefficient -0.1036), from
+// the published formulas, per_side points a surface at cosine-spaced x, each
+// surface leading edge -> trailing edge, six decimals as .dat files are
+// written. Upper y on .first, lower on .second.
+struct naca_surfaces {
+  std::vector<std::pair<double, double>> upper, lower;
+};
+naca_surfaces naca2412(int per_side) {
+  const double m = 0.02, p = 0.4, t = 0.12;
+  naca_surfaces s;
+  for (int k = 0; k <= per_side; ++k) {
+    const double x = 0.5 * (1 - std::cos(std::numbers::pi * k / per_side));
+    const double yt = t / 0.2 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
+    const double yc = x <= p ? m / (p * p) * (2 * p * x - x * x) : m / ((1 - p) * (1 - p)) * (1 - 2 * p + 2 * p * x - x * x);
+    const double th = std::atan(x <= p ? 2 * m / (p * p) * (p - x) : 2 * m / ((1 - p) * (1 - p)) * (p - x));
+    s.upper.push_back({x - yt * std::sin(th), yc + yt * std::cos(th)});
+    s.lower.push_back({x + yt * std::sin(th), yc - yt * std::cos(th)});
+  }
+  return s;
+}
+std::string dat_line(const std::pair<double, double>& q) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%9.6f %9.6f\n", q.first, q.second);
+  return buf;
+}
+std::string selig_2412(int per_side) {
+  const naca_surfaces s = naca2412(per_side);
+  std::string text = "NACA 2412\n";
+  for (auto it = s.upper.rbegin(); it != s.upper.rend(); ++it) text += dat_line(*it);
+  for (std::size_t k = 1; k < s.lower.size(); ++k) text += dat_line(s.lower[k]);
+  return text;
+}
+std::string lednicer_2412(int per_side) {
+  const naca_surfaces s = naca2412(per_side);
+  std::string text = "NACA 2412\n" + std::to_string(per_side + 1) + ". " + std::to_string(per_side + 1) + ".\n\n";
+  for (const auto& q : s.upper) text += dat_line(q);
+  text += "\n";
+  for (const auto& q : s.lower) text += dat_line(q);
+  return text;
+}
+
+// One single case through parse_case and run_case: Cl, Cm about c/4, and the
+// zero-lift angle of the result document.
+struct coefficients {
+  double cl = 0, cm = 0, alpha0 = 0;
+};
+coefficients run(const json& airfoil, int panels) {
+  const json doc = {{"airfoil", airfoil}, {"panels", panels}, {"alpha_deg", 4}, {"onset", {{"type", "uniform"}}}};
+  const server::parsed_case p = server::parse_case(doc);
+  EXPECT_TRUE(p.errors.empty()) << doc.dump();
+  const server::run_outcome out = server::run_case(p);
+  EXPECT_EQ(out.status, solver::solve_status::ok) << out.message;
+  return {out.result.at("cl").get<double>(), out.result.at("cm_c4").get<double>(),
+          out.result.at("zero_lift_angle_deg").get<double>()};
+}
 
 TEST(Dat, SeligWithName) {
   auto d = parse_dat(small_selig_dat());
@@ -102,6 +165,27 @@ TEST(Dat, MessagesStayOnOneLine) {
   auto d = parse_dat("name\n1 0\n\x01\x02\x1b[31m 0\n");
   EXPECT_EQ(d.error.find('\n'), std::string::npos);
   EXPECT_EQ(d.error.find('\x1b'), std::string::npos);
+}
+
+// The same section as a Selig and as a Lednicer file, against the built-in
+// naca4 "2412" closed_form: Cl within 0.1 %, Cm within 3e-4, zero-lift angle
+// within 0.004 deg at 100, 200 and 400 panels (measured with the solver's own
+// test of points: 0.054 %, 1e-4, 0.0013 deg). Before the importer kept the
+// file's frame, Cl was 1.9 % low at every panel count.
+TEST(DatImport, Naca2412SeligAndLednicerSolveAsBuiltIn) {
+  const json built_in = {{"type", "naca4"}, {"code", "2412"}, {"trailing_edge", "closed_form"}};
+  const json selig = {{"type", "coordinates"}, {"dat", selig_2412(80)}};
+  const json lednicer = {{"type", "coordinates"}, {"dat", lednicer_2412(80)}};
+  ASSERT_TRUE(parse_dat(lednicer_2412(80)).lednicer);
+  for (int panels : {100, 200, 400}) {
+    const coefficients b = run(built_in, panels);
+    for (const json& file : {selig, lednicer}) {
+      const coefficients i = run(file, panels);
+      EXPECT_NEAR(i.cl / b.cl - 1.0, 0.0, 1e-3) << panels << " panels: " << i.cl << " vs " << b.cl;
+      EXPECT_NEAR(i.cm, b.cm, 3e-4) << panels << " panels";
+      EXPECT_NEAR(i.alpha0, b.alpha0, 0.004) << panels << " panels";
+    }
+  }
 }
 
 }  // namespace
