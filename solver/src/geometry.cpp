@@ -226,8 +226,9 @@ std::vector<double> surface_nodes(const coordinate_contour& k, double s_from, do
 // mean line to the station): 0.001 deg from the closed form for the 2412.
 // Repeating it does not converge near the nose, where a station closer to
 // the nose than the nose radius amplifies the slope error of its neighbours.
-// The mean line runs from its front end (its extension meets the contour at
-// the NACA nose point, x = 0, below the leading edge of the 2412) to the
+// The mean line runs from its front end (where its extension meets the
+// contour: within 5e-4 chord of the NACA nose point x = 0, which lies 0.0016
+// below the leading edge of the 2412) to the
 // trailing edge, the midpoint of the file's two end points; the stations are
 // at most 64 (cosine spacing, the last 6e-4 chord from the trailing edge),
 // because the thin-airfoil weight grows as 1/sqrt(1 - x) there and an open
@@ -294,8 +295,8 @@ double coordinate_zero_lift_angle(const coordinate_contour& k, Frame frame) {
     mean[j] = {x, j == nm ? 0.0 : 0.5 * (eta_at(up, x) + eta_at(lo, x))};
   }
   // The mean line's front end: where its extension through the first two
-  // interior points meets the contour (for a NACA section, the nose point
-  // x = 0, which is not the leading edge farthest from the trailing edge).
+  // interior points meets the contour (for a NACA section, close to the nose
+  // point x = 0, which is not the leading edge farthest from the trailing edge).
   auto front = [&]() {
     const double dx = mean[1].x - mean[2].x, dy = mean[1].y - mean[2].y, dl = std::hypot(dx, dy);
     vec2 qu, ql;

@@ -46,7 +46,10 @@ struct joukowski {
 };
 
 // User coordinates in Selig order: trailing edge -> upper surface -> leading
-// edge -> lower surface -> trailing edge. Splined and re-paneled by the solver.
+// edge -> lower surface -> trailing edge. Splined and re-paneled by the solver
+// in the file's own frame: not rotated (angles of attack are measured from the
+// file's x axis), the trailing edge moved to (1, 0) and lengths divided by the
+// chord (see geometry.hpp).
 struct coordinates {
   std::vector<vec2> points;
 };

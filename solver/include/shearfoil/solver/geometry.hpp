@@ -5,7 +5,11 @@
 // nodes run along the lower surface to the leading edge (node `lower`) and back
 // along the upper surface to the trailing edge (node N). Traversal is clockwise,
 // so the left-hand normal (-sin theta, cos theta) of each panel points out of the
-// body. Chord = 1, leading edge at the origin, trailing edge at (1, 0).
+// body. Chord = 1, leading edge at the origin, trailing edge at (1, 0). User
+// coordinates keep their file's axes instead: the trailing edge is at (1, 0)
+// and the chord is 1, but the leading edge (the contour point farthest from
+// the trailing edge) lies wherever the file puts it relative to the trailing
+// edge, e.g. 0.0016 above the origin for a NACA 2412, whose nose point is (0, 0).
 #pragma once
 
 #include <string>
