@@ -247,7 +247,7 @@ double coordinate_zero_lift_angle(const coordinate_contour& k, Frame frame) {
   // A surface as (xi, eta) samples from the leading to the trailing edge,
   // fine enough that linear interpolation between them is far below the
   // thin-airfoil model's own accuracy.
-  const int m = 4000;
+  const int m = 1000;
   auto sample = [&](double s_from, double s_to) {
     std::vector<vec2> out(m + 1);
     for (int i = 0; i <= m; ++i) {
@@ -355,6 +355,8 @@ airfoil_nodes make_from_coordinates(const coordinates& c, int lower, int upper) 
   if (area2 > 0.0)
     throw std::invalid_argument("airfoil.points: must be in Selig order (trailing edge, upper surface, leading edge, lower surface)");
   a.zero_lift_angle = coordinate_zero_lift_angle(k, frame);
+  if (!std::isfinite(a.zero_lift_angle))
+    throw std::invalid_argument("airfoil.points: no mean line between the two surfaces (not an airfoil in Selig order?)");
   return a;
 }
 
