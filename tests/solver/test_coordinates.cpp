@@ -144,9 +144,10 @@ TEST(CoordinatesNaca, Naca2412CpIsSmooth) {
 
 TEST(CoordinatesJoukowski, SymmetricMatchesBuiltIn) {
   // The seed's symmetric Joukowski section (cusped trailing edge), given by
-  // 81 points a side from the exact map. Measured: Cl within 0.01 %.
+  // 81 points a side from the exact map. Measured: Cl within 0.033 %, Cm
+  // within 1e-5 (before: 0.12 %).
   const joukowski built_in{{-0.092376, 0.0}, 1.092376};
-  expect_same_section(built_in, coordinates{joukowski_points(-0.092376, 0.0, 1.092376, 80)}, 4.0, 1e-3, 3e-4, 1e-9);
+  expect_same_section(built_in, coordinates{joukowski_points(-0.092376, 0.0, 1.092376, 80)}, 4.0, 5e-4, 1e-4, 1e-9);
 }
 
 TEST(CoordinatesJoukowski, CamberedShapeAndZeroLiftAngle) {
