@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "contract/cases.hpp"
-#include "contract/case_json.hpp"
+#include "contract/dat_file.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
-using server::parse_dat;
+using contract::parse_dat;
 using ::testing::HasSubstr;
 
 // NACA 2412 with the closed trailing edge (quartic coefficient -0.1036), from
