@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "contract/cases.hpp"
+#include "contract/case_json.hpp"
 #include "contract/dat_file.hpp"
+#include "contract/run_case.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
@@ -67,9 +69,9 @@ struct coefficients {
 };
 coefficients run(const json& airfoil, int panels) {
   const json doc = {{"airfoil", airfoil}, {"panels", panels}, {"alpha_deg", 4}, {"onset", {{"type", "uniform"}}}};
-  const server::parsed_case p = server::parse_case(doc);
+  const contract::parsed_case p = contract::parse_case(doc);
   EXPECT_TRUE(p.errors.empty()) << doc.dump();
-  const server::run_outcome out = server::run_case(p);
+  const contract::run_outcome out = contract::run_case(p);
   EXPECT_EQ(out.status, solver::solve_status::ok) << out.message;
   return {out.result.at("cl").get<double>(), out.result.at("cm_c4").get<double>(),
           out.result.at("zero_lift_angle_deg").get<double>()};
