@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "service/config.hpp"
+#include "service/connections.hpp"
 #include "service/http_api.hpp"
 #include "service/job_store.hpp"
 #include "service/metrics.hpp"
@@ -68,6 +69,7 @@ class service_app {
   bool listening() const { return server_ && server_->is_running(); }
   job_store& store() { return *store_; }
   const service_config& config() const { return config_; }
+  connection_counts connections() const { return server_ ? server_->counts() : connection_counts{}; }
 
  private:
   service_config config_;
@@ -80,7 +82,7 @@ class service_app {
   metrics metrics_;
   job_waiters waiters_;
   std::unique_ptr<worker_pool> workers_;
-  std::unique_ptr<httplib::Server> server_;
+  std::unique_ptr<guarded_server> server_;
   std::thread listener_;
   std::atomic<bool> draining_{false};
   bool stopped_ = false;

@@ -1,8 +1,11 @@
 // Flag and environment parsing for `shearfoil serve` (see config.hpp).
 #include "service/config.hpp"
 
+#include "service/browser_guard.hpp"
+
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string_view>
 
 namespace shearfoil::server {
@@ -42,7 +45,21 @@ std::string config_usage() {
          "                    (SHEARFOIL_API_TOKEN, default none)\n"
          "  --grace SECONDS   on SIGTERM/SIGINT, how long running jobs may finish\n"
          "                    (SHEARFOIL_GRACE, default 8)\n"
-         "  --http-threads N  HTTP connections served at once (SHEARFOIL_HTTP_THREADS, default 64)\n"
+         "  --http-threads N  requests handled at once (SHEARFOIL_HTTP_THREADS, default 64)\n"
+         "  --request-timeout SECONDS  a whole request (head and body) must arrive within\n"
+         "                    this time of its first byte, or 408 (SHEARFOIL_REQUEST_TIMEOUT, default 20)\n"
+         "  --max-client-connections N  open connections per client address; at the cap a new\n"
+         "                    one closes that client's oldest idle one (SHEARFOIL_MAX_CLIENT_CONNECTIONS, default 64)\n"
+         "  --max-connections N  open connections in all (SHEARFOIL_MAX_CONNECTIONS, default 512)\n"
+         "  --job-time-limit SECONDS  wall time of one run of a job; past it the job fails\n"
+         "                    (SHEARFOIL_JOB_TIME_LIMIT, default 300)\n"
+         "  --max-job-cost C  largest estimated cost of one job, 422 beyond\n"
+         "                    (SHEARFOIL_MAX_JOB_COST, default 120, about seconds of one core)\n"
+         "  --max-batch-cost C  largest total estimated cost of one jobs:batch request\n"
+         "                    (SHEARFOIL_MAX_BATCH_COST, default 1200)\n"
+         "  --public-name N[,N...]  host names clients use besides the bound address; other\n"
+         "                    Host headers get 403 (SHEARFOIL_PUBLIC_NAMES, default none)\n"
+         "  --protect-reads   with --api-token, GET needs the token too (SHEARFOIL_PROTECT_READS=1)\n"
          "  log level from SPDLOG_LEVEL (default info); logs are JSON lines on stderr\n";
 }
 
@@ -53,10 +70,19 @@ config_result parse_config(int argc, const char* const* argv,
       {"--db", "SHEARFOIL_DB"},           {"--workers", "SHEARFOIL_WORKERS"},
       {"--max-body", "SHEARFOIL_MAX_BODY"}, {"--api-token", "SHEARFOIL_API_TOKEN"},
       {"--grace", "SHEARFOIL_GRACE"},     {"--http-threads", "SHEARFOIL_HTTP_THREADS"},
+      {"--request-timeout", "SHEARFOIL_REQUEST_TIMEOUT"},
+      {"--max-client-connections", "SHEARFOIL_MAX_CLIENT_CONNECTIONS"},
+      {"--max-connections", "SHEARFOIL_MAX_CONNECTIONS"},
+      {"--job-time-limit", "SHEARFOIL_JOB_TIME_LIMIT"},
+      {"--max-job-cost", "SHEARFOIL_MAX_JOB_COST"},
+      {"--max-batch-cost", "SHEARFOIL_MAX_BATCH_COST"},
+      {"--public-name", "SHEARFOIL_PUBLIC_NAMES"},
   };
   config_result out;
   service_config cfg;
 
+  if (const char* v = getenv ? getenv("SHEARFOIL_PROTECT_READS") : nullptr; v && *v && std::string_view(v) != "0")
+    cfg.protect_reads = true;
   // Collect values: environment first, then flags override.
   std::vector<std::optional<std::string>> values(std::size(specs));
   for (std::size_t i = 0; i < std::size(specs); ++i)
@@ -67,6 +93,10 @@ config_result parse_config(int argc, const char* const* argv,
     if (arg == "--help" || arg == "-h") {
       out.help = true;
       return out;
+    }
+    if (arg == "--protect-reads") {  // a switch: takes no value
+      cfg.protect_reads = true;
+      continue;
     }
     std::string_view name = arg, inline_value;
     bool has_inline = false;
@@ -138,6 +168,29 @@ config_result parse_config(int argc, const char* const* argv,
   v = cfg.http_threads;
   if (!int_value(7, 4, 1024, v)) return out;
   cfg.http_threads = static_cast<int>(v);
+  auto seconds_value = [&](std::size_t i, double lo, double hi, double& target) {
+    if (!values[i]) return true;
+    double x = 0;
+    if (!parse_double(*values[i], x) || x < lo || x > hi) {
+      char range[64];
+      std::snprintf(range, sizeof range, "%g..%g", lo, hi);
+      out.error = where(i) + ": must be a number " + range + ", got '" + *values[i] + "'";
+      return false;
+    }
+    target = x;
+    return true;
+  };
+  if (!seconds_value(8, 0.5, 3600, cfg.request_timeout_seconds)) return out;
+  v = cfg.max_client_connections;
+  if (!int_value(9, 1, 100000, v)) return out;
+  cfg.max_client_connections = static_cast<int>(v);
+  v = cfg.max_connections;
+  if (!int_value(10, 1, 100000, v)) return out;
+  cfg.max_connections = static_cast<int>(v);
+  if (!seconds_value(11, 0.1, 7 * 86400, cfg.job_time_limit_seconds)) return out;
+  if (!seconds_value(12, 0.001, 1e12, cfg.max_job_cost)) return out;
+  if (!seconds_value(13, 0.001, 1e15, cfg.max_batch_cost)) return out;
+  if (values[14]) cfg.public_names = split_names(*values[14]);
 
   out.config = cfg;
   return out;

@@ -9,7 +9,15 @@
 //   --api-token T    SHEARFOIL_API_TOKEN    none; when set, mutating requests need
 //                                           "Authorization: Bearer T"
 //   --grace SECONDS  SHEARFOIL_GRACE        8; how long SIGTERM waits for running jobs
-//   --http-threads N SHEARFOIL_HTTP_THREADS 64; HTTP connections served at once
+//   --http-threads N SHEARFOIL_HTTP_THREADS 64; requests handled at once
+//   --request-timeout S           SHEARFOIL_REQUEST_TIMEOUT           20; a whole request must arrive within
+//   --max-client-connections N    SHEARFOIL_MAX_CLIENT_CONNECTIONS    64; open connections per client address
+//   --max-connections N           SHEARFOIL_MAX_CONNECTIONS           512; open connections in all
+//   --job-time-limit S            SHEARFOIL_JOB_TIME_LIMIT            300; wall time of one run of a job
+//   --max-job-cost C              SHEARFOIL_MAX_JOB_COST              see cost_model.hpp
+//   --max-batch-cost C            SHEARFOIL_MAX_BATCH_COST            see cost_model.hpp
+//   --public-name N[,N...]        SHEARFOIL_PUBLIC_NAMES              none; host names besides the bound address
+//   --protect-reads               SHEARFOIL_PROTECT_READS=1           reads need the token too
 //   log level: SPDLOG_LEVEL (trace, debug, info, warn, error, critical, off)
 #pragma once
 
@@ -30,6 +38,14 @@ struct service_config {
   std::string api_token;  // empty: no authentication
   double grace_seconds = 8.0;
   int http_threads = 64;
+  double request_timeout_seconds = 20.0;  // connections.hpp
+  int max_client_connections = 64;
+  int max_connections = 512;
+  double job_time_limit_seconds = 300.0;  // a run past it fails (attempts count it)
+  double max_job_cost = 0.0;              // 0: cost_model's default
+  double max_batch_cost = 0.0;            // 0: cost_model's default
+  std::vector<std::string> public_names;  // browser_guard.hpp
+  bool protect_reads = false;             // GET needs the token too (when one is set)
   // Not flags: tuning that tests may change.
   int keep_alive_seconds = 2;
   int max_batch = 1000;

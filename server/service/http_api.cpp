@@ -15,10 +15,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <strings.h>
 #include <ctime>
 
 #include "contract/assets.hpp"
 #include "contract/case_json.hpp"
+#include "contract/cost_model.hpp"
+#include "service/browser_guard.hpp"
 #include "service/cp_output.hpp"
 #include "service/logging.hpp"
 #include "service/problem.hpp"
@@ -338,7 +341,17 @@ class api {
 
  private:
   void dispatch(const Request& req, Response& res) {
-    const matched m = match(req.path);
+    if (auto refused = check_browser_request(req, browser_)) {
+      write_problem(res, *refused);
+      return;
+    }
+    matched m = match(req.path);
+    // Ids are canonical: no leading zeros ("/v1/jobs/00001") and no
+    // percent-encoding ("/v1/jobs/%31"): one resource, one URL.
+    if (!m.id_text.empty()) {
+      const std::string raw = req.target.substr(0, req.target.find('?'));
+      if (m.id_text.front() == '0' || raw != req.path) m.which = route::none;
+    }
     if (m.which == route::none) {
       write_problem(res, {404, "not-found", "Not Found", "no resource at " + req.path});
       return;
@@ -357,7 +370,10 @@ class api {
       return;
     }
     const bool mutating = method == "POST" || method == "DELETE";
-    if (mutating && !c_.config.api_token.empty() && !authorized(req)) {
+    // --protect-reads: the API's reads and /metrics need the token too; the
+    // health probes, the page and the schemas stay open.
+    const bool protected_read = c_.config.protect_reads && (req.path.rfind("/v1/", 0) == 0 || m.which == route::metrics);
+    if ((mutating || protected_read) && !c_.config.api_token.empty() && !authorized(req)) {
       res.set_header("WWW-Authenticate", "Bearer realm=\"shearfoil\"");
       write_problem(res, {401, "unauthorized", "Unauthorized",
                           "this server requires 'Authorization: Bearer <token>' on " + method + " requests"});
@@ -405,7 +421,9 @@ class api {
   }
 
   bool authorized(const Request& req) const {
-    const std::string header = req.get_header_value("Authorization");
+    // The scheme is case-insensitive (RFC 9110 11.1): "bearer T" is "Bearer T".
+    std::string header = req.get_header_value("Authorization");
+    if (header.size() >= 7 && strncasecmp(header.c_str(), "bearer ", 7) == 0) header.replace(0, 7, "Bearer ");
     const std::string expected = "Bearer " + c_.config.api_token;
     // Compare in time independent of where the first difference is.
     unsigned diff = header.size() != expected.size();
@@ -453,6 +471,9 @@ class api {
 
   // ---------------------------------------------------------------- submit
 
+  double job_budget() const { return c_.config.max_job_cost > 0 ? c_.config.max_job_cost : default_max_job_cost; }
+  static constexpr std::size_t max_listed_errors = 100;
+
   // Parses the body as JSON, answering 400 when it is not.
   std::optional<nlohmann::json> parse_body(const Request& req, Response& res) {
     if (json_depth(req.body) > max_json_depth) {
@@ -463,9 +484,12 @@ class api {
     }
     try {
       return nlohmann::json::parse(req.body);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+      // parse_error, and out_of_range for a number beyond double ("1e400"),
+      // whose message echoes the literal: keep the first 120 characters.
       std::string what = e.what();
       if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+      if (what.size() > 120) what = what.substr(0, 120) + "... (" + std::to_string(what.size()) + " characters)";
       write_problem(res, {400, "malformed-json", "Malformed JSON", "the body is not valid JSON: " + what,
                           {{"errors", {{{"pointer", ""}, {"message", what}}}}}});
       return std::nullopt;
@@ -553,13 +577,17 @@ class api {
 
   void validation_problem(Response& res, const std::vector<field_error>& errors, const std::string& what,
                           const char* title = "Invalid case") {
+    // At most the first 100 errors are listed; errors_total counts them all.
     nlohmann::json list = nlohmann::json::array();
-    for (auto& e : errors) list.push_back({{"pointer", e.pointer}, {"message", e.message}});
+    for (std::size_t i = 0; i < errors.size() && i < max_listed_errors; ++i)
+      list.push_back({{"pointer", errors[i].pointer}, {"message", errors[i].message}});
     std::string detail = what + " has " + std::to_string(errors.size()) + " invalid field" +
                          (errors.size() == 1 ? "" : "s");
     if (!errors.empty()) detail += ": " + (errors[0].pointer.empty() ? std::string("(document)") : errors[0].pointer) +
                                    " " + errors[0].message;
-    write_problem(res, {422, "validation-error", title, detail, {{"errors", list}}});
+    nlohmann::json extra = {{"errors", list}};
+    if (errors.size() > max_listed_errors) extra["errors_total"] = errors.size();
+    write_problem(res, {422, "validation-error", title, detail, extra});
   }
 
   nlohmann::json created_json(std::int64_t id, job_status status, std::string_view kind) {
@@ -582,6 +610,10 @@ class api {
       auto errors = parsed.errors;
       if (errors.empty()) errors.push_back({"", "invalid case"});
       validation_problem(res, errors, "the case");
+      return;
+    }
+    if (auto over = over_budget(parsed, estimate_cost(parsed), job_budget()); !over.empty()) {
+      validation_problem(res, over, "the case");
       return;
     }
     const new_job job = job_of(parsed);
@@ -614,6 +646,7 @@ class api {
     std::vector<std::optional<parsed_case>> parsed_all;
     std::vector<std::size_t> costs;
     std::size_t kept = 0;
+    double total_cost = 0.0;
     jobs.reserve(doc->size());
     request_resolver fields{c_.store};
     for (std::size_t i = 0; i < doc->size(); ++i) {
@@ -622,6 +655,12 @@ class api {
       parsed_case parsed = parse_case((*doc)[i], fields.get());
       for (auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.message});
       if (parsed.errors.empty() && !parsed.value) errors.push_back({prefix, "invalid case"});
+      if (parsed.value) {
+        const cost_estimate cost = estimate_cost(parsed);
+        total_cost += cost.seconds;
+        for (auto& e : over_budget(parsed, cost, job_budget(), prefix)) errors.push_back(std::move(e));
+      }
+      if (errors.size() > 10 * max_listed_errors) break;  // enough to report
       if (errors.empty()) {
         jobs.push_back(job_of(parsed));
         const std::size_t size = remembered_size(jobs.back(), fields.bytes);
@@ -633,6 +672,15 @@ class api {
           parsed_all.push_back(std::nullopt);
         }
       }
+    }
+    const double batch_budget = c_.config.max_batch_cost > 0 ? c_.config.max_batch_cost : default_max_batch_cost;
+    if (errors.empty() && total_cost > batch_budget) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "estimated total cost %.0f core-seconds of %zu cases exceeds the budget of %.0f per batch "
+                    "(--max-batch-cost); submit fewer or lighter cases",
+                    total_cost, doc->size(), batch_budget);
+      errors.push_back({"", text});
     }
     if (!errors.empty()) {
       validation_problem(res, errors, "the batch");
@@ -1095,6 +1143,7 @@ class api {
   }
 
   api_context c_;
+  browser_policy browser_{c_.config.bind, c_.config.public_names};
 };
 
 }  // namespace
@@ -1231,10 +1280,21 @@ void install_api(httplib::Server& server, api_context ctx) {
   // arrive here with an empty body; ours already carry a problem document.
   const std::size_t max_body = std::max(ctx.config.max_body, ctx.config.max_windfield_body);
   server.set_error_handler(httplib::Server::HandlerWithResponse(
-      [max_body](const Request&, Response& res) {
+      [max_body](const Request& req, Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
         std::string detail = "the request could not be handled";
         std::string slug = "http-error";
+        // cpp-httplib answers 400 to a method outside its fixed set (PROPFIND,
+        // MKCOL, ...): that is 501 Not Implemented.
+        static const char* const known[] = {"GET", "HEAD", "POST", "PUT", "DELETE", "CONNECT", "OPTIONS", "TRACE", "PATCH", "PRI"};
+        const bool token = !req.method.empty() && req.method.size() <= 32 &&
+                           std::all_of(req.method.begin(), req.method.end(), [](char ch) { return ch >= 'A' && ch <= 'Z'; });
+        if (res.status == 400 && token && std::find(std::begin(known), std::end(known), req.method) == std::end(known)) {
+          res.status = 501;
+          write_problem(res, {501, "method-not-implemented", "Not Implemented",
+                              "the method " + req.method + " is not implemented by this server"});
+          return httplib::Server::HandlerResponse::Handled;
+        }
         if (res.status == 413) {
           detail = "the request body is larger than " + std::to_string(max_body) + " bytes";
           slug = "body-too-large";

@@ -33,9 +33,14 @@
 namespace shearfoil::server {
 
 // Lets GET /v1/jobs/{id}?wait=S block until the job finishes (long poll)
-// instead of the client polling; workers call notify() on every finish.
+// instead of the client polling; workers call notify() on every finish. A
+// waiting request holds a handler thread, so at most `limit` wait at once
+// (a quarter of the handler threads by default); beyond it wait() returns at
+// once and the request answers with the job's current status.
 class job_waiters {
  public:
+  void set_limit(int limit) { limit_ = limit < 1 ? 1 : limit; }
+  int waiting() const { return active_.load(); }
   void notify(std::int64_t id);
   // Waits until notify(id) or the deadline; `done` is checked first, under the
   // registration, so a finish between the check and the wait is not missed.
@@ -50,6 +55,8 @@ class job_waiters {
   };
   std::mutex mutex_;
   std::map<std::int64_t, std::shared_ptr<waiter>> waiting_;
+  std::atomic<int> active_{0};
+  int limit_ = 16;
 };
 
 struct api_context {
@@ -73,6 +80,14 @@ std::optional<std::int64_t> decode_cursor(const std::string& cursor);
 
 template <class Done>
 void job_waiters::wait(std::int64_t id, std::chrono::steady_clock::time_point deadline, Done&& done) {
+  if (active_.fetch_add(1) >= limit_) {  // too many waiting: answer now
+    active_.fetch_sub(1);
+    return;
+  }
+  struct leave {
+    std::atomic<int>& n;
+    ~leave() { n.fetch_sub(1); }
+  } on_exit{active_};
   std::shared_ptr<waiter> w;
   {
     std::lock_guard lock(mutex_);

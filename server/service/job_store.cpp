@@ -569,16 +569,31 @@ bool job_store::finish_canceled(std::int64_t id, std::string_view owner,
   });
 }
 
-bool job_store::release(std::int64_t id, std::string_view owner) {
+bool job_store::release(std::int64_t id, std::string_view owner, int max_attempts) {
   const auto now = now_ms();
   return write("release", [&](connection& c) {
+    if (max_attempts <= 0) {
+      auto s = c.prepare(
+          "UPDATE jobs SET status = 'queued', updated_ms = ?3, started_ms = NULL, "
+          "attempts = max(attempts - 1, 0), lease_owner = NULL, lease_expires_ms = NULL, "
+          "progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
+          "progress_total = NULL, progress_unit = NULL "
+          "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
+      s.bind(1, id).bind(2, owner).bind(3, now);
+      return s.run() == 1;
+    }
     auto s = c.prepare(
-        "UPDATE jobs SET status = 'queued', updated_ms = ?3, started_ms = NULL, "
-        "attempts = max(attempts - 1, 0), lease_owner = NULL, lease_expires_ms = NULL, "
-        "progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
-        "progress_total = NULL, progress_unit = NULL "
+        "UPDATE jobs SET "
+        "  status = CASE WHEN attempts >= ?4 THEN 'failed' ELSE 'queued' END, "
+        "  error = CASE WHEN attempts >= ?4 THEN 'interrupted by a server shutdown in each of its ' || "
+        "    attempts || ' attempts' ELSE NULL END, "
+        "  finished_ms = CASE WHEN attempts >= ?4 THEN ?3 ELSE NULL END, "
+        "  started_ms = CASE WHEN attempts >= ?4 THEN started_ms ELSE NULL END, "
+        "  updated_ms = ?3, lease_owner = NULL, lease_expires_ms = NULL, "
+        "  progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
+        "  progress_total = NULL, progress_unit = NULL "
         "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2");
-    s.bind(1, id).bind(2, owner).bind(3, now);
+    s.bind(1, id).bind(2, owner).bind(3, now).bind(4, max_attempts);
     return s.run() == 1;
   });
 }

@@ -198,9 +198,12 @@ class job_store {
   bool finish_canceled(std::int64_t id, std::string_view owner,
                        const std::optional<std::string>& partial_result = std::nullopt,
                        const result_summary& summary = {});
-  // Puts a running job back in the queue (shutdown); the attempt it used is
-  // given back, since the job itself did nothing wrong.
-  bool release(std::int64_t id, std::string_view owner);
+  // Puts a running job back in the queue (shutdown). With max_attempts 0 the
+  // attempt it used is given back (the job was claimed but never started);
+  // otherwise the attempt counts, and a job that has used max_attempts is
+  // failed instead ("interrupted ... in each of its N attempts"): a job that
+  // keeps a server from stopping in time must not restart forever.
+  bool release(std::int64_t id, std::string_view owner, int max_attempts = 0);
 
   // Start-up recovery: every job still `running` was left by a process that
   // died. It goes back to the queue, or to failed once it has used

@@ -82,6 +82,43 @@ service_app::~service_app() {
 
 int service_app::start() {
   lock_ = std::make_unique<file_lock>(config_.db_path);
+  // Bind before anything else runs: a server whose port is taken must stop
+  // before its workers claim a single job.
+  connection_limits limits;
+  limits.threads = config_.http_threads;
+  limits.request_seconds = config_.request_timeout_seconds;
+  limits.keep_alive_seconds = config_.keep_alive_seconds;
+  limits.max_per_client = config_.max_client_connections;
+  limits.max_connections = config_.max_connections;
+  limits.buffered_body = config_.max_body;
+  server_ = std::make_unique<guarded_server>(limits);
+  server_->set_keep_alive_timeout(config_.keep_alive_seconds);
+  server_->set_keep_alive_max_count(1000);
+  server_->set_read_timeout(5, 0);
+  server_->set_write_timeout(5, 0);
+  // The larger limit; http_api applies each route's own (jobs: max_body,
+  // wind fields: max_windfield_body) before reading a body.
+  server_->set_payload_max_length(std::max(config_.max_body, config_.max_windfield_body));
+  server_->set_tcp_nodelay(true);
+  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+
+  // cpp-httplib 0.11 listens with a backlog of 5: a burst of new connections
+  // (32 clients starting at once) overflows it and a dropped SYN costs the
+  // client a 1 s retransmission. Linux lets a second listen() raise the
+  // backlog of the bound socket. (guarded_server binds it with SO_REUSEADDR
+  // only, never SO_REUSEPORT.)
+  if (config_.port == 0) {
+    port_ = server_->bind_to_any_port(config_.bind);
+  } else {
+    port_ = server_->bind_to_port(config_.bind, config_.port) ? config_.port : -1;
+  }
+  if (port_ <= 0) {
+    std::string why = bind_failure_reason(config_.bind, config_.port);
+    if (why == std::strerror(EADDRINUSE)) why += " (is another server running on this port?)";
+    throw std::runtime_error("cannot listen on " + config_.bind + ":" + std::to_string(config_.port) +
+                             (why.empty() ? std::string() : ": " + why));
+  }
+  if (const int listen_fd = server_->listening_socket(); listen_fd >= 0) ::listen(listen_fd, 512);
   store_options so;
   so.path = config_.db_path;
   so.busy_timeout_ms = config_.busy_timeout_ms;
@@ -96,6 +133,7 @@ int service_app::start() {
   wo.lease_ms = static_cast<std::int64_t>(config_.lease_seconds * 1000);
   wo.progress_interval_ms = static_cast<std::int64_t>(config_.progress_interval_seconds * 1000);
   wo.max_attempts = config_.max_attempts;
+  wo.time_limit_seconds = config_.job_time_limit_seconds;
   wo.owner_prefix = process_identity();
   wo.solve = hooks_.solve;
   wo.checkpoint = true;
@@ -103,37 +141,9 @@ int service_app::start() {
   workers_->on_finished([this](std::int64_t id) { waiters_.notify(id); });
   workers_->start();
 
-  server_ = std::make_unique<httplib::Server>();
-  const int threads = config_.http_threads;
-  server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
-  server_->set_keep_alive_timeout(config_.keep_alive_seconds);
-  server_->set_keep_alive_max_count(1000);
-  server_->set_read_timeout(5, 0);
-  server_->set_write_timeout(5, 0);
-  // The larger limit; http_api applies each route's own (jobs: max_body,
-  // wind fields: max_windfield_body) before reading a body.
-  server_->set_payload_max_length(std::max(config_.max_body, config_.max_windfield_body));
-  server_->set_tcp_nodelay(true);
-  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+  waiters_.set_limit(std::max(1, config_.http_threads / 4));
   install_api(*server_, api_context{config_, *store_, workers_.get(), metrics_, draining_, waiters_});
 
-  // cpp-httplib 0.11 listens with a backlog of 5: a burst of new connections
-  // (32 clients starting at once) overflows it and a dropped SYN costs the
-  // client a 1 s retransmission. Linux lets a second listen() raise the
-  // backlog of the bound socket, which the socket-options hook hands us.
-  int listen_fd = -1;
-  server_->set_socket_options([&listen_fd](socket_t sock) {
-    httplib::default_socket_options(sock);
-    listen_fd = sock;
-  });
-  if (config_.port == 0) {
-    port_ = server_->bind_to_any_port(config_.bind);
-  } else {
-    port_ = server_->bind_to_port(config_.bind, config_.port) ? config_.port : -1;
-  }
-  if (port_ <= 0)
-    throw std::runtime_error("cannot listen on " + config_.bind + ":" + std::to_string(config_.port));
-  if (listen_fd >= 0) ::listen(listen_fd, 512);
   listener_ = std::thread([this] { server_->listen_after_bind(); });
   const auto give_up = steady::now() + std::chrono::seconds(5);
   while (!server_->is_running() && steady::now() < give_up)
@@ -168,6 +178,7 @@ bool service_app::shutdown() {
   if (server_) {
     server_->stop();
     if (listener_.joinable()) listener_.join();
+    server_->close_connections();
   }
   workers_.reset();
   return in_time && steady::now() - t0 <= seconds(grace);
@@ -213,7 +224,7 @@ int run_service(int argc, char** argv) {
   try {
     port = app.start();
   } catch (const std::exception& e) {
-    log_event(spdlog::level::critical, "cannot start", {{"error", e.what()}});
+    // One line on stderr (no JSON log line besides): the operator reads it.
     std::fprintf(stderr, "shearfoil serve: %s\n", e.what());
     return 1;
   }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <nlohmann/json.hpp>
 
@@ -160,7 +161,7 @@ bool worker_pool::join(clock_type::time_point deadline) {
     all = false;
     if (auto id = slots_[i]->job.load()) {
       try {
-        store_.release(id, slots_[i]->owner);
+        store_.release(id, slots_[i]->owner, options_.max_attempts);
       } catch (const std::exception& e) {
         log_event(spdlog::level::err, "could not requeue a job at shutdown", {{"job", id}, {"error", e.what()}});
       }
@@ -249,6 +250,14 @@ void worker_pool::run(slot& s) {
 void worker_pool::execute(slot& s, const claimed_job& job) {
   s.cancel = false;
   s.interrupted = false;
+  s.timed_out = false;
+  s.deadline_ns = options_.time_limit_seconds > 0
+                      ? std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            (clock_type::now() + std::chrono::duration_cast<clock_type::duration>(
+                                                     std::chrono::duration<double>(options_.time_limit_seconds)))
+                                .time_since_epoch())
+                            .count()
+                      : 0;
   {
     std::lock_guard lock(mutex_);
     s.job = job.id;
@@ -316,8 +325,17 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
   auto finish_canceled = [&](const std::optional<std::string>& partial, const result_summary& summary) {
     const double seconds = seconds_since(t0);
     if (s.interrupted) {
-      persist("release", [&] { return store_.release(job.id, owner); });
-      log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", job.id}});
+      persist("release", [&] { return store_.release(job.id, owner, options_.max_attempts); });
+      log_event(spdlog::level::info, "job interrupted by shutdown; requeued unless out of attempts",
+                {{"job", job.id}, {"attempt", job.attempts}});
+      return;
+    }
+    if (s.timed_out) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "time limit exceeded: stopped after %.1f s; a run may take at most %g s (--job-time-limit)",
+                    seconds, options_.time_limit_seconds);
+      finish_failed(text);
       return;
     }
     persist("cancel", [&] { return store_.finish_canceled(job.id, owner, partial, summary); });
@@ -430,13 +448,30 @@ void worker_pool::supervise() {
   auto last_renew = clock_type::now();
   auto last_reap = clock_type::now();
   const auto renew_every = std::chrono::milliseconds(std::max<std::int64_t>(options_.lease_ms / 3, 50));
+  auto last_upkeep = clock_type::now();
   while (!stopping_) {
+    // Wake for the store upkeep every 250 ms, and at the nearest time limit.
+    auto wake_at = last_upkeep + std::chrono::milliseconds(250);
+    for (auto& s : slots_)
+      if (auto d = s->deadline_ns.load(); d != 0 && s->job.load() != 0)
+        wake_at = std::min(wake_at, clock_type::time_point(std::chrono::duration_cast<clock_type::duration>(
+                                        std::chrono::nanoseconds(d))));
     {
       std::unique_lock lock(mutex_);
-      wake_.wait_for(lock, std::chrono::milliseconds(250), [&] { return stopping_.load(); });
+      wake_.wait_until(lock, wake_at, [&] { return stopping_.load(); });
     }
     if (stopping_) break;
     const auto now = clock_type::now();
+    for (auto& s : slots_) {
+      const auto d = s->deadline_ns.load();
+      if (d != 0 && s->job.load() != 0 && !s->cancel &&
+          now.time_since_epoch() >= std::chrono::nanoseconds(d)) {
+        s->timed_out = true;
+        s->cancel = true;
+      }
+    }
+    if (now - last_upkeep < std::chrono::milliseconds(250)) continue;
+    last_upkeep = now;
     const bool renew = now - last_renew >= renew_every;
     if (renew) last_renew = now;
     for (auto& s : slots_) {

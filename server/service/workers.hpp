@@ -7,13 +7,15 @@
 //
 // Progress: single and station solves record (iteration, residual); sweeps
 // record (done, total, "stations" | "angles"); both at most every
-// progress_interval_ms. Cancel is checked between iterations, stations and
-// angles.
+// progress_interval_ms. The solver reads the cancel flag inside its long
+// loops (solve.hpp); a cancel request, the time limit and shutdown all set it.
 //
 // Outcomes: a run with status ok or not_converged ends the job `succeeded`
 // (the result says converged = false; a sweep whose rows partly failed is ok);
 // canceled ends it `canceled` -- a sweep keeps the rows it finished as its
-// result -- or puts it back in the queue when the cancel came from shutdown;
+// result -- or `failed` when the cancel came from the time limit, or puts it
+// back in the queue when the cancel came from shutdown (the attempt counts:
+// after max_attempts interruptions the job fails);
 // any other status, an invalid stored case or an exception from the solver
 // ends it `failed` with the reason. A worker thread survives all of these. When the store cannot be
 // written (busy, disk full) the worker keeps the outcome and retries with
@@ -45,6 +47,10 @@ struct worker_options {
   std::int64_t lease_ms = 30000;
   std::int64_t progress_interval_ms = 200;
   int max_attempts = 3;
+  // Wall time of one run of a job (0: none). Past it the solve is stopped
+  // through its cancel flag and the job fails with a message naming the
+  // limit; its recorded progress stays.
+  double time_limit_seconds = 0.0;
   bool checkpoint = false;  // the supervisor checkpoints the WAL (store without auto_checkpoint)
   std::string owner_prefix;  // unique per process; worker i owns "<prefix>/w<i>"
   // Test seam: the solve to run for single cases (default: run_case, which
@@ -91,6 +97,8 @@ class worker_pool {
     std::atomic<std::int64_t> job{0};
     std::atomic<bool> cancel{false};
     std::atomic<bool> interrupted{false};  // the cancel came from shutdown
+    std::atomic<bool> timed_out{false};    // the cancel came from the time limit
+    std::atomic<std::int64_t> deadline_ns{0};  // steady clock; 0: none
     std::string owner;
     std::atomic<bool> exited{false};
   };

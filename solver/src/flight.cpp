@@ -174,7 +174,7 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
   std::string msg;
   prepared_airfoil pa = prepare(prep, st, msg);
   if (st != solve_status::ok) return fail_all(st, msg);
-  if (o.model == station_model::rotational) prepare_grid(pa, o.base.grid_domain, o.base.want_field);
+  if (o.model == station_model::rotational) prepare_grid(pa, o.base.grid_domain, o.base.want_field, o.cancel);
 
   station_options so;
   so.direction = o.direction;

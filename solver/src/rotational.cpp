@@ -151,18 +151,22 @@ std::vector<vec2> grid_nodes(const domain& d) {
     for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(j) * n + i] = {x0 + i * h, y0 + j * h};
   return out;
 }
-std::vector<unsigned char> blocked_nodes(const std::vector<vec2>& nodes, const panel_geometry& g) {
+std::vector<unsigned char> blocked_nodes(const std::vector<vec2>& nodes, const panel_geometry& g,
+                                         const std::atomic<bool>* cancel) {
   std::vector<unsigned char> out(nodes.size());
-  for (std::size_t k = 0; k < nodes.size(); ++k)
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (cancel && k % 256 == 0 && cancel->load(std::memory_order_relaxed)) break;
     out[k] = inside_contour(g.nodes, nodes[k]) || distance_to_contour(g.nodes, nodes[k]) < 1e-6;
+  }
   return out;
 }
 }  // namespace
 
-vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset)
+vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset,
+                               const std::atomic<bool>* cancel)
     : n_(d.grid), h_(d.size / (d.grid - 1)), x0_(d.center.x - 0.5 * d.size), y0_(d.center.y - 0.5 * d.size), d_(d),
       node_store_(std::make_shared<const std::vector<vec2>>(grid_nodes(d))),
-      blocked_store_(std::make_shared<const std::vector<unsigned char>>(blocked_nodes(*node_store_, g))),
+      blocked_store_(std::make_shared<const std::vector<unsigned char>>(blocked_nodes(*node_store_, g, cancel))),
       nodes_(*node_store_), blocked_(*blocked_store_), onset_(&onset) {
   const int n = n_;
   // Kernel tables for node-to-node offsets (di, dj) in [-(n-1), n-1].

@@ -254,33 +254,39 @@ bool same_domain(const domain& a, const domain& b) {
 constexpr std::size_t max_precomputed_stream = 2'000'000;  // grid nodes x panels (~32 MB)
 constexpr std::size_t max_precomputed_cells = 4'000'000;   // panels x grid nodes (~64 MB)
 
+bool stop_requested(const std::atomic<bool>* cancel) { return cancel && cancel->load(std::memory_order_relaxed); }
+
 void fill_cell_matrices(const vorticity_grid& grid, const panel_geometry& g, Eigen::MatrixXd& cu,
-                        Eigen::MatrixXd& cv) {
+                        Eigen::MatrixXd& cv, const std::atomic<bool>* cancel = nullptr) {
   const int n = g.size();
   const std::size_t g2 = grid.nodes().size();
   cu.resize(n, static_cast<Eigen::Index>(g2));
   cv.resize(n, static_cast<Eigen::Index>(g2));
-  for (std::size_t k = 0; k < g2; ++k)
+  for (std::size_t k = 0; k < g2; ++k) {
+    if (k % 64 == 0 && stop_requested(cancel)) return;
     for (int i = 0; i < n; ++i) {
       const vec2 w = grid.blocked()[k] ? vec2{0.0, 0.0} : grid.unit_cell_velocity(k, g.control[i]);
       cu(i, static_cast<Eigen::Index>(k)) = w.x;
       cv(i, static_cast<Eigen::Index>(k)) = w.y;
     }
+  }
 }
 }  // namespace
 
-void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field) {
+void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field, const std::atomic<bool>* cancel) {
   if (!pa.ready() || d.grid < 5 || !(d.size > 0.0)) return;
   auto gp = std::make_unique<grid_parts>();
   gp->d = d;
   const panel_geometry& g = pa.p_->g;
-  gp->grid.emplace(d, g, gp->placeholder);
+  gp->grid.emplace(d, g, gp->placeholder, cancel);
+  if (stop_requested(cancel)) return;
   const std::size_t g2 = gp->grid->nodes().size(), n = static_cast<std::size_t>(g.size());
   if (g2 * n <= max_precomputed_stream) {
     gp->si = point_stream_influence(g, gp->grid->nodes());
     if (with_field) gp->gi = point_influence(g, gp->grid->nodes());
   }
-  if (g2 * n <= max_precomputed_cells) fill_cell_matrices(*gp->grid, g, gp->cell_u, gp->cell_v);
+  if (g2 * n <= max_precomputed_cells) fill_cell_matrices(*gp->grid, g, gp->cell_u, gp->cell_v, cancel);
+  if (stop_requested(cancel)) return;
   pa.p_->grid = std::move(gp);
 }
 
@@ -339,7 +345,7 @@ std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<dou
   // Rotational onsets (and field output) reuse one prepared grid across angles.
   const bool needs_grid =
       c.want_field || !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity();
-  if (st == solve_status::ok && needs_grid) prepare_grid(pa, c.grid_domain, c.want_field);
+  if (st == solve_status::ok && needs_grid) prepare_grid(pa, c.grid_domain, c.want_field, control.cancel);
   for (double a : alphas_deg) {
     if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
       solve_result r;
@@ -393,6 +399,16 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   const int n = g.size();
   const double alpha = c.alpha_deg * pi / 180.0;
 
+  // Every long loop below reads the cancel flag; a canceled solve returns
+  // at the next check and its partial arrays are never used.
+  const auto stopped = [&] { return stop_requested(control.cancel); };
+  const auto canceled = [&r] {
+    r = solve_result{};
+    r.status = solve_status::canceled;
+    r.message = "canceled";
+    r.converged = false;
+    return r;
+  };
   std::vector<vec2> v0(n);
   for (int i = 0; i < n; ++i) v0[i] = onset.velocity(g.control[i]);
   const Eigen::VectorXd sigma = sys->solve_sources(v0);
@@ -405,7 +421,8 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
     if (parts)
       grid.emplace(*parts->grid, onset);
     else
-      grid.emplace(c.grid_domain, g, onset);
+      grid.emplace(c.grid_domain, g, onset, control.cancel);
+    if (stopped()) return canceled();
   }
 
   // Panel influence at the grid nodes: precomputed (or prepared) when it fits.
@@ -435,6 +452,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       }
     }
     for (std::size_t k = 0; k < g2; ++k) {
+      if (k % 64 == 0 && stopped()) return canceled();
       const vec2 p = grid->nodes()[k];
       double ps = net_source_stream(g, sigma, p, interior);
       if (si) {
@@ -454,6 +472,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       if (si) {
         v = pv[static_cast<Eigen::Index>(k)];
       } else {
+        if (k % 64 == 0 && stopped()) return;  // the caller sees the flag
         for (int j = 0; j < n; ++j) v += gamma[j] * unit_stream(g, j, grid->nodes()[k], interior).vortex;
       }
       out[k] += psi_fixed[k] + v;
@@ -469,7 +488,8 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       cell_u = &parts->cell_u;
       cell_v = &parts->cell_v;
     } else {
-      fill_cell_matrices(*grid, g, cell_u_own, cell_v_own);
+      fill_cell_matrices(*grid, g, cell_u_own, cell_v_own, control.cancel);
+      if (stopped()) return canceled();
     }
   }
 
@@ -482,6 +502,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
         u[k] = v[k] = 0.0;
         continue;
       }
+      if (!gi && k % 64 == 0 && stopped()) return;  // the caller sees the flag
       if (gi) {
         su = gi->Su.row(k).dot(sigma) + gi->Sv.row(k).dot(gamma);
         sv = gi->Sv.row(k).dot(sigma) - gi->Su.row(k).dot(gamma);
@@ -517,13 +538,17 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
         const Eigen::VectorXd eu = *cell_u * z, ev = *cell_v * z;
         for (int i = 0; i < n; ++i) extra[i] = {eu[i], ev[i]};
       } else {
-        for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
+        for (int i = 0; i < n; ++i) {
+          if (i % 8 == 0 && stopped()) return canceled();
+          extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
+        }
       }
     }
     gamma = sys->solve_vortices(v0, sigma, extra);
     r.iterations = k;
     if (!rotational) break;
     grid_stream(gamma, zeta_used, psi);
+    if (stopped()) return canceled();
     zeta_next = grid->transport(psi);
     {
       const Eigen::Map<const Eigen::VectorXd> x(zeta_prime.data(), static_cast<Eigen::Index>(g2));
@@ -602,6 +627,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   if (c.want_field && grid) {
     grid_velocity(gamma, zeta_used);
     if (!rotational) grid_stream(gamma, zeta_used, psi);
+    if (stopped()) return canceled();
     grid_field fld;
     fld.n = grid->n();
     for (std::size_t k = 0; k < g2; ++k) {

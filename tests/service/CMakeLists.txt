@@ -42,3 +42,11 @@ add_dependencies(service_api_test shearfoil)
 # `ctest -L service` runs every test of this directory (test names are the
 # GoogleTest suite.test names, which do not say "service").
 set_property(DIRECTORY PROPERTY LABELS service)
+
+# Hostile and heavy use: each attack against the real server on 127.0.0.1,
+# bounded in connections and time.
+foreach(t hostile_connections_test hostile_jobs_test)
+  shearfoil_add_test(service_${t} SOURCES ${t}.cpp LIBS shearfoil_service)
+  target_compile_definitions(service_${t} PRIVATE ${_service_test_defs})
+  add_dependencies(service_${t} shearfoil)
+endforeach()

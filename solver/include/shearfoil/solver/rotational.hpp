@@ -22,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <atomic>
 #include <complex>
 #include <memory>
 #include <vector>
@@ -49,8 +50,11 @@ class grid_convolver {
 
 class vorticity_grid {
  public:
-  // The onset must outlive the grid.
-  vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset);
+  // The onset must outlive the grid. When `cancel` becomes true during the
+  // construction (blocked nodes: grid nodes x panels), it stops early and the
+  // grid is unusable: the caller checks the flag and drops it.
+  vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset,
+                 const std::atomic<bool>* cancel = nullptr);
   // The same grid (nodes, blocked nodes, kernel tables: shared, not copied)
   // with another onset: for many onsets over one airfoil and square.
   vorticity_grid(const vorticity_grid& same_grid, const onset_model& onset);

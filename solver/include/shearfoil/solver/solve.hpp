@@ -21,8 +21,13 @@ class onset_model;
 struct solve_control {
   // Called after each rotational iteration with (iteration, max |delta gamma|).
   std::function<void(int, double)> progress;
-  // When set and true, the solve stops at the next iteration and returns
-  // status canceled.
+  // When set and true, the solve stops and returns status canceled. It is
+  // read inside every long loop (grid set-up, influence at the grid nodes,
+  // each iteration's area integrals and stream function, the angles of a
+  // polar), so a solve stops within a few milliseconds of it; only the
+  // panel-system factorisation (one LU of the panel count, 0.1 s at 1000
+  // panels) runs to its end. The caller sets it for any reason (a cancel, a
+  // deadline, a shutdown): the solver does not know which.
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -49,7 +54,7 @@ class prepared_airfoil {
   std::unique_ptr<impl> p_;
   bool ready_ = false;
   friend prepared_airfoil prepare(const solve_case&, solve_status&, std::string&);
-  friend void prepare_grid(prepared_airfoil&, const domain&, bool);
+  friend void prepare_grid(prepared_airfoil&, const domain&, bool, const std::atomic<bool>*);
   friend solve_result solve(const prepared_airfoil&, const solve_case&, const onset_model&, const solve_control&);
 };
 
@@ -63,7 +68,9 @@ prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string&
 // for many rotational solves over the same square. Solves whose
 // c.grid_domain equals d use them; the results are the same bits as without.
 // with_field also prepares the panels' velocities at the nodes (want_field).
-void prepare_grid(prepared_airfoil& airfoil, const domain& d, bool with_field = false);
+// When `cancel` becomes true it stops and leaves the airfoil without a grid.
+void prepare_grid(prepared_airfoil& airfoil, const domain& d, bool with_field = false,
+                  const std::atomic<bool>* cancel = nullptr);
 
 // Solves `c` with an airfoil prepared from a case with the same shape, panels
 // and control point (the caller's responsibility).
