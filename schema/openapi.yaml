@@ -22,8 +22,47 @@ info:
     by those URLs, relative to this document.
 
     Every error is `application/problem+json` (RFC 9457). With an API token configured
-    (`--api-token`), POST and DELETE requests need `Authorization: Bearer <token>`.
+    (`--api-token`), POST and DELETE requests need `Authorization: Bearer <token>` (the
+    scheme is case-insensitive); with `--protect-reads` also every GET under /v1/ and
+    /metrics (/healthz, /readyz, the page and the schemas stay open).
     While the server drains after SIGTERM, POST answers 503.
+
+    Limits (each with its `shearfoil serve` flag and environment variable):
+    - Cost budget: before a case is queued its work is estimated (panels, grid, every
+      iteration up to iteration.max, angles or stations) in core-seconds. A case above
+      `--max-job-cost` (default 600) is 422 with one error per driving field
+      (/panels, /domain/grid, /iteration/max, /sweep/...), each naming the estimate,
+      the budget and the flag; a batch whose total exceeds `--max-batch-cost`
+      (default 3000) is 422 at the document root.
+    - Wall time: one run of a job may take `--job-time-limit` seconds (default 300);
+      past it the job is `failed` with "time limit exceeded ..." and keeps its progress.
+      Cancel stops a running solve within milliseconds (the solver reads the cancel
+      flag inside every long loop; only the panel factorisation, tenths of a second at
+      600 panels, runs to its end). A shutdown that interrupts a job counts as one of
+      its attempts: after 3 the job is `failed`.
+    - Connections: a whole request (head and body) must arrive within
+      `--request-timeout` seconds of its first byte (default 20), else 408 and the
+      connection is closed; a request head above 64 KiB is 431. A client address may
+      hold `--max-client-connections` connections (default 64), all clients
+      `--max-connections` (default 512): at the cap a new connection closes the oldest
+      connection that has no request being handled (503 with Retry-After only when every
+      one is busy). Idle connections hold no handler thread; idle keep-alive connections
+      are closed after 2 s, and at once when the handler threads are nearly all busy.
+      At most a quarter of the handler threads (`--http-threads`, default 64) wait in a
+      long poll (`?wait=`); beyond that a GET answers at once with the current status.
+    - Browser safety: the Host header must name the server (its bound address, a
+      loopback name when bound to loopback, any IP literal when bound to all addresses,
+      or a name given with `--public-name`), else 403; a POST or DELETE whose Origin is
+      present and not the server's own (or whose Sec-Fetch-Site is cross-site) is 403.
+      Requests without Origin (curl, scripts) are unaffected, whatever their
+      Content-Type.
+    - Errors: a 422 lists at most the first 100 errors; `errors_total` then counts them
+      (a batch stops collecting after 1000). Ids are canonical (no leading zeros, no
+      percent-encoding): `/v1/jobs/00001` is 404. A method the server does not know
+      (PROPFIND, ...) is 501; a known one on the wrong route 405. A number beyond the
+      range of a double (`1e400`) is 400, its echo truncated to 120 characters.
+    - A second server cannot bind a port that is in use (no SO_REUSEPORT): it exits with
+      status 1 and one line on stderr.
   license:
     name: see the repository
 servers:

@@ -20,7 +20,7 @@ constexpr double per_grid_pair = 4e-7;         // grid set-up, per node-panel pa
 constexpr double per_pair_product = 4e-9;      // iteration, precomputed matrices
 constexpr double per_pair_direct = 1.6e-7;     // iteration, direct sums
 constexpr double per_solve_pair = 1e-7;        // each solve's fixed part on the grid
-constexpr double per_fft_op = 1.2e-9;          // per (2G-1)^2 log2(2G-1) of a convolution
+constexpr double per_fft_op = 3e-9;            // per (2G-1)^2 log2(2G-1) of a convolution
 constexpr double precomputed_pairs = 2e6;      // solve.cpp's max_precomputed_stream
 
 std::string number(double x) {

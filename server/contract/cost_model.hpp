@@ -36,8 +36,8 @@ struct cost_estimate {
   int solves = 1;         // angles or stations of a sweep
 };
 
-inline constexpr double default_max_job_cost = 120.0;    // core-seconds
-inline constexpr double default_max_batch_cost = 1200.0;  // core-seconds
+inline constexpr double default_max_job_cost = 600.0;    // core-seconds (10 core-minutes)
+inline constexpr double default_max_batch_cost = 3000.0;  // core-seconds
 
 // The estimate of a parsed case (one without errors; otherwise zero).
 cost_estimate estimate_cost(const parsed_case& c);

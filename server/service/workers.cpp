@@ -263,6 +263,13 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
     s.job = job.id;
   }
   metrics_.add_workers_busy(1);
+  // A cancel that arrived between the claim and the line above found no slot
+  // running this job to flag in memory: read it from the store once.
+  try {
+    if (store_.cancel_requested(job.id)) s.cancel = true;
+  } catch (const std::exception&) {
+    // The supervisor reads it again within 250 ms.
+  }
   const auto t0 = clock_type::now();
   const std::string& owner = s.owner;
 

@@ -47,13 +47,17 @@ struct grid_convolver::impl {
   std::vector<std::vector<double>> kernel;   // (2n-1)^2 tables, for direct sums
   mutable std::vector<Eigen::VectorXcd> kernel_hat;  // m*m spectra, row-major, made on first use
   mutable Eigen::FFT<double> fft;
-  void prepare() const;
+  // Makes the kernel spectra on first use; false, caching nothing, when
+  // `cancel` became true meanwhile.
+  bool prepare(const std::atomic<bool>* cancel) const;
 
-  // In-place 2-D transform of an m x m row-major complex array.
-  void transform(std::vector<std::complex<double>>& a, bool inverse) const {
+  // In-place 2-D transform of an m x m row-major complex array (stops early
+  // when `cancel` becomes true).
+  void transform(std::vector<std::complex<double>>& a, bool inverse, const std::atomic<bool>* cancel = nullptr) const {
     std::vector<std::complex<double>> line(m), out(m);
     for (int pass = 0; pass < 2; ++pass)
       for (int r = 0; r < m; ++r) {
+        if (cancel && r % 16 == 0 && cancel->load(std::memory_order_relaxed)) return;
         for (int c = 0; c < m; ++c) line[c] = pass == 0 ? a[r * m + c] : a[c * m + r];
         if (inverse) fft.inv(out, line);
         else fft.fwd(out, line);
@@ -68,22 +72,27 @@ grid_convolver::grid_convolver(int n, const std::vector<std::vector<double>>& ke
   p_->kernel = kernels;
 }
 
-void grid_convolver::impl::prepare() const {
-  if (!kernel_hat.empty()) return;
+bool grid_convolver::impl::prepare(const std::atomic<bool>* cancel) const {
+  if (!kernel_hat.empty()) return true;
+  std::vector<Eigen::VectorXcd> spectra;
   for (const auto& k : kernel) {
     // Offset d in [-(n-1), n-1] goes to index d mod m (circular embedding).
     std::vector<std::complex<double>> a(static_cast<std::size_t>(m) * m);
     for (int dj = -(n - 1); dj <= n - 1; ++dj)
       for (int di = -(n - 1); di <= n - 1; ++di)
         a[((dj + m) % m) * m + (di + m) % m] = k[(dj + n - 1) * (2 * n - 1) + (di + n - 1)];
-    transform(a, false);
-    kernel_hat.emplace_back(Eigen::Map<Eigen::VectorXcd>(a.data(), static_cast<Eigen::Index>(a.size())));
+    transform(a, false, cancel);
+    if (cancel && cancel->load(std::memory_order_relaxed)) return false;
+    spectra.emplace_back(Eigen::Map<Eigen::VectorXcd>(a.data(), static_cast<Eigen::Index>(a.size())));
   }
+  kernel_hat = std::move(spectra);
+  return true;
 }
 
 grid_convolver::~grid_convolver() = default;
 
-void grid_convolver::apply(const std::vector<double>& f, int k, std::vector<double>& out) const {
+void grid_convolver::apply(const std::vector<double>& f, int k, std::vector<double>& out,
+                           const std::atomic<bool>* cancel) const {
   const int n = p_->n, m = p_->m;
   // Sparse or small fields are cheaper summed directly: nnz * n^2
   // multiply-adds against the FFT pair, which with kissfft costs about
@@ -93,7 +102,8 @@ void grid_convolver::apply(const std::vector<double>& f, int k, std::vector<doub
   if (static_cast<double>(nnz) * n * n < 40.0 * m * m * std::log2(double(m))) {
     out.assign(static_cast<std::size_t>(n) * n, 0.0);
     const std::vector<double>& K = p_->kernel[k];
-    for (int sj = 0; sj < n; ++sj)
+    for (int sj = 0; sj < n; ++sj) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) return;
       for (int si = 0; si < n; ++si) {
         const double z = f[static_cast<std::size_t>(sj) * n + si];
         if (z == 0.0) continue;
@@ -103,16 +113,17 @@ void grid_convolver::apply(const std::vector<double>& f, int k, std::vector<doub
           for (int ti = 0; ti < n; ++ti) o[ti] += z * kr[ti];
         }
       }
+    }
     return;
   }
-  p_->prepare();
+  if (!p_->prepare(cancel)) return;
   std::vector<std::complex<double>> a(static_cast<std::size_t>(m) * m);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) a[j * m + i] = f[static_cast<std::size_t>(j) * n + i];
-  p_->transform(a, false);
+  p_->transform(a, false, cancel);
   const Eigen::VectorXcd& kh = p_->kernel_hat[k];
   for (std::size_t q = 0; q < a.size(); ++q) a[q] *= kh[static_cast<Eigen::Index>(q)];
-  p_->transform(a, true);
+  p_->transform(a, true, cancel);
   out.resize(static_cast<std::size_t>(n) * n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(j) * n + i] = a[j * m + i].real();
@@ -172,7 +183,8 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
   // Kernel tables for node-to-node offsets (di, dj) in [-(n-1), n-1].
   const int m = 2 * n - 1;
   std::vector<std::vector<double>> k(3, std::vector<double>(static_cast<std::size_t>(m) * m));
-  for (int dj = -(n - 1); dj <= n - 1; ++dj)
+  for (int dj = -(n - 1); dj <= n - 1; ++dj) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) break;  // the caller drops this grid
     for (int di = -(n - 1); di <= n - 1; ++di) {
       const vec2 v = cell_velocity_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
       const int q = (dj + n - 1) * m + (di + n - 1);
@@ -180,6 +192,7 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
       k[1][q] = v.y;
       k[2][q] = cell_stream_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
     }
+  }
   conv_ = std::make_shared<grid_convolver>(n, k);
   set_onset();
 }
@@ -254,8 +267,9 @@ double vorticity_grid::vorticity_stream(const std::vector<double>& zp, vec2 p) c
   return psi;
 }
 
-void vorticity_grid::vorticity_stream_at_nodes(const std::vector<double>& zp, std::vector<double>& psi) const {
-  conv_->apply(zp, 2, psi);
+void vorticity_grid::vorticity_stream_at_nodes(const std::vector<double>& zp, std::vector<double>& psi,
+                                               const std::atomic<bool>* cancel) const {
+  conv_->apply(zp, 2, psi, cancel);
 }
 
 std::vector<double> vorticity_grid::transport(const std::vector<double>& psi) const {

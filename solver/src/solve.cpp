@@ -464,7 +464,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
     }
   }
   auto grid_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, std::vector<double>& out) {
-    grid->vorticity_stream_at_nodes(zp, out);
+    grid->vorticity_stream_at_nodes(zp, out, control.cancel);
     Eigen::VectorXd pv;
     if (si) pv = si->Pv * gamma;
     for (std::size_t k = 0; k < g2; ++k) {

@@ -45,7 +45,7 @@ set_property(DIRECTORY PROPERTY LABELS service)
 
 # Hostile and heavy use: each attack against the real server on 127.0.0.1,
 # bounded in connections and time.
-foreach(t hostile_connections_test hostile_jobs_test)
+foreach(t hostile_connections_test hostile_jobs_test hostile_requests_test)
   shearfoil_add_test(service_${t} SOURCES ${t}.cpp LIBS shearfoil_service)
   target_compile_definitions(service_${t} PRIVATE ${_service_test_defs})
   add_dependencies(service_${t} shearfoil)

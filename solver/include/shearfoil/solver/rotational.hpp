@@ -40,8 +40,10 @@ class grid_convolver {
   ~grid_convolver();
   grid_convolver(const grid_convolver&) = delete;
   grid_convolver& operator=(const grid_convolver&) = delete;
-  // Convolves f (n*n, row-major j*n+i) with kernel k.
-  void apply(const std::vector<double>& f, int k, std::vector<double>& out) const;
+  // Convolves f (n*n, row-major j*n+i) with kernel k. When `cancel` becomes
+  // true it stops early, leaving `out` unusable (the caller checks the flag).
+  void apply(const std::vector<double>& f, int k, std::vector<double>& out,
+             const std::atomic<bool>* cancel = nullptr) const;
 
  private:
   struct impl;
@@ -79,7 +81,8 @@ class vorticity_grid {
 
   // Stream function of the cell vorticity at p, and at every node.
   double vorticity_stream(const std::vector<double>& zeta_prime, vec2 p) const;
-  void vorticity_stream_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& psi) const;
+  void vorticity_stream_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& psi,
+                                 const std::atomic<bool>* cancel = nullptr) const;
   const std::vector<double>& onset_psi() const { return psi0_; }
 
   // New perturbation vorticity: each outside node takes the onset vorticity

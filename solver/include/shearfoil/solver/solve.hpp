@@ -25,8 +25,9 @@ struct solve_control {
   // read inside every long loop (grid set-up, influence at the grid nodes,
   // each iteration's area integrals and stream function, the angles of a
   // polar), so a solve stops within a few milliseconds of it; only the
-  // panel-system factorisation (one LU of the panel count, 0.1 s at 1000
-  // panels) runs to its end. The caller sets it for any reason (a cancel, a
+  // panel system (N^2 influence coefficients and two N x N LU
+  // factorisations: hundredths of a second at 300 panels, tenths at 600,
+  // growing as N^3) runs to its end. The caller sets it for any reason (a cancel, a
   // deadline, a shutdown): the solver does not know which.
   const std::atomic<bool>* cancel = nullptr;
 };
