@@ -142,7 +142,11 @@ paths:
           schema: {type: integer, minimum: 1, maximum: 200, default: 50}
         - name: cursor
           in: query
-          description: Opaque; only values this server returned are accepted.
+          description: |
+            A position hint: pass back a `next_cursor` this server returned. It is not
+            authenticated; a well-formed value the server did not issue is accepted and
+            simply starts the page at another position (it grants nothing a listing from
+            the start would not). A malformed one is 400.
           schema: {type: string}
       responses:
         '200':

@@ -686,6 +686,11 @@ remove_outcome job_store::remove(std::int64_t id, job_status* status_out) {
     auto s = c.prepare("DELETE FROM jobs WHERE id = ?1");
     s.bind(1, id);
     s.run();
+    // An Idempotency-Key that named this job goes with it: replaying it
+    // would answer with a job that no longer exists.
+    auto k = c.prepare("DELETE FROM idempotency WHERE ',' || job_ids || ',' LIKE '%,' || ?1 || ',%'");
+    k.bind(1, id);
+    k.run();
     return remove_outcome::removed;
   });
 }

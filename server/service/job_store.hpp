@@ -214,6 +214,7 @@ class job_store {
 
   cancel_outcome cancel(std::int64_t id);
   bool cancel_requested(std::int64_t id);
+  // Deletes a finished job, its result and any Idempotency-Key that named it.
   remove_outcome remove(std::int64_t id, job_status* status_out = nullptr);
 
   std::optional<job_record> get(std::int64_t id, bool with_case = false);

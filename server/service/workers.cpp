@@ -456,6 +456,8 @@ void worker_pool::supervise() {
   auto last_reap = clock_type::now();
   const auto renew_every = std::chrono::milliseconds(std::max<std::int64_t>(options_.lease_ms / 3, 50));
   auto last_upkeep = clock_type::now();
+  auto last_checkpoint_warning = clock_type::now() - std::chrono::hours(1);
+  std::int64_t checkpoint_failures = 0;
   while (!stopping_) {
     // Wake for the store upkeep every 250 ms, and at the nearest time limit.
     auto wake_at = last_upkeep + std::chrono::milliseconds(250);
@@ -494,8 +496,16 @@ void worker_pool::supervise() {
     if (options_.checkpoint) {
       try {
         store_.checkpoint();
+        checkpoint_failures = 0;
       } catch (const std::exception& e) {
-        log_event(spdlog::level::warn, "WAL checkpoint failed", {{"error", e.what()}});
+        // At most one warning a minute while it keeps failing (it is retried
+        // every 250 ms), with the count of failures since the last one.
+        ++checkpoint_failures;
+        if (now - last_checkpoint_warning >= std::chrono::minutes(1)) {
+          last_checkpoint_warning = now;
+          log_event(spdlog::level::warn, "WAL checkpoint failed",
+                    {{"error", e.what()}, {"failures", checkpoint_failures}});
+        }
       }
     }
     if (now - last_reap >= std::chrono::seconds(5)) {

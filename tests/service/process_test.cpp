@@ -220,7 +220,7 @@ TEST(Process, AJobOutlivingTheGraceIsRequeuedAndTheProcessExitsInTime) {
   EXPECT_LE(elapsed, 3.5);
   db_view v(db);
   EXPECT_EQ(v.rows("SELECT status, attempts FROM jobs WHERE id = " + id),
-            (std::vector<std::vector<std::string>>{{"queued", "0"}}));
+            (std::vector<std::vector<std::string>>{{"queued", "1"}}));  // the interrupted run counts
 }
 
 TEST(Process, FlagsHelpAndBadFlags) {

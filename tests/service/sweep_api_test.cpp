@@ -498,6 +498,7 @@ TEST(Sweeps, CancelStopsALongFlightBetweenStationsAndKeepsItsRows) {
   test_server s([](service_config& c) {
     c.workers = 1;
     c.progress_interval_seconds = 0;
+    c.max_job_cost = 1e9;  // over the default budget on purpose: it is canceled after 2 stations
   });
   auto c = s.client();
   // 2 x 1000 stations on a 101 x 101 grid: minutes of work.

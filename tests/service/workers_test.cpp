@@ -233,7 +233,7 @@ TEST(Workers, ShutdownInterruptRequeuesTheRunningJob) {
   EXPECT_TRUE(f.pool->join(clock_type::now() + std::chrono::seconds(5)));
   auto r = f.store->get(id);
   EXPECT_EQ(r->status, job_status::queued);
-  EXPECT_EQ(r->attempts, 0);  // the attempt is given back
+  EXPECT_EQ(r->attempts, 1);  // the interrupted run counts as an attempt (3 of them fail the job)
   EXPECT_EQ(f.store->get(queued)->status, job_status::queued);  // never claimed while draining
 }
 
