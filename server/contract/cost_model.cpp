@@ -9,7 +9,7 @@
 
 #include "shearfoil/solver/onset.hpp"
 
-namespace shearfoil::server {
+namespace shearfoil::contract {
 
 namespace {
 
@@ -88,4 +88,4 @@ std::vector<field_error> over_budget(const parsed_case& c, const cost_estimate& 
   return out;
 }
 
-}  // namespace shearfoil::server
+}  // namespace shearfoil::contract

@@ -26,7 +26,7 @@
 
 #include "contract/case_json.hpp"
 
-namespace shearfoil::server {
+namespace shearfoil::contract {
 
 struct cost_estimate {
   double seconds = 0.0;  // the estimate (core-seconds)
@@ -50,4 +50,4 @@ cost_estimate estimate_cost(const parsed_case& c);
 std::vector<field_error> over_budget(const parsed_case& c, const cost_estimate& e, double max_cost,
                                      const std::string& prefix = "");
 
-}  // namespace shearfoil::server
+}  // namespace shearfoil::contract
