@@ -28,6 +28,7 @@ add_custom_command(
 
 add_library(shearfoil_contract STATIC
   contract/case_json.cpp
+  contract/cost_model.cpp
   contract/dat_file.cpp
   contract/result_json.cpp
   contract/run_case.cpp
@@ -49,7 +50,9 @@ add_library(shearfoil_service STATIC
   service/api_support.cpp
   service/api_sweeps.cpp
   service/api_wind_fields.cpp
+  service/browser_guard.cpp
   service/config.cpp
+  service/connections.cpp
   service/cp_output.cpp
   service/http_api.cpp
   service/job_store.cpp

@@ -11,6 +11,9 @@
 namespace shearfoil::server::testing {
 namespace {
 
+using contract::estimate_cost;
+using contract::parse_case;
+
 // The 300-byte case: 2000 panels, a 321 grid, a jet of width 0.01,
 // 1000 iterations to an unreachable tolerance (about 8 hours of one worker).
 json heavy_case() {

@@ -9,6 +9,9 @@
 namespace shearfoil::server::testing {
 namespace {
 
+using contract::estimate_cost;
+using contract::parse_case;
+
 httplib::Headers with(std::initializer_list<std::pair<std::string, std::string>> h) {
   httplib::Headers out;
   for (auto& [k, v] : h) out.emplace(k, v);
