@@ -22,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <atomic>
 #include <complex>
 #include <memory>
 #include <vector>
@@ -39,8 +40,10 @@ class grid_convolver {
   ~grid_convolver();
   grid_convolver(const grid_convolver&) = delete;
   grid_convolver& operator=(const grid_convolver&) = delete;
-  // Convolves f (n*n, row-major j*n+i) with kernel k.
-  void apply(const std::vector<double>& f, int k, std::vector<double>& out) const;
+  // Convolves f (n*n, row-major j*n+i) with kernel k. When `cancel` becomes
+  // true it stops early, leaving `out` unusable (the caller checks the flag).
+  void apply(const std::vector<double>& f, int k, std::vector<double>& out,
+             const std::atomic<bool>* cancel = nullptr) const;
 
  private:
   struct impl;
@@ -49,8 +52,11 @@ class grid_convolver {
 
 class vorticity_grid {
  public:
-  // The onset must outlive the grid.
-  vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset);
+  // The onset must outlive the grid. When `cancel` becomes true during the
+  // construction (blocked nodes: grid nodes x panels), it stops early and the
+  // grid is unusable: the caller checks the flag and drops it.
+  vorticity_grid(const domain& d, const panel_geometry& g, const onset_model& onset,
+                 const std::atomic<bool>* cancel = nullptr);
   // The same grid (nodes, blocked nodes, kernel tables: shared, not copied)
   // with another onset: for many onsets over one airfoil and square.
   vorticity_grid(const vorticity_grid& same_grid, const onset_model& onset);
@@ -75,7 +81,8 @@ class vorticity_grid {
 
   // Stream function of the cell vorticity at p, and at every node.
   double vorticity_stream(const std::vector<double>& zeta_prime, vec2 p) const;
-  void vorticity_stream_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& psi) const;
+  void vorticity_stream_at_nodes(const std::vector<double>& zeta_prime, std::vector<double>& psi,
+                                 const std::atomic<bool>* cancel = nullptr) const;
   const std::vector<double>& onset_psi() const { return psi0_; }
 
   // New perturbation vorticity: each outside node takes the onset vorticity
