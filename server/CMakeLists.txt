@@ -5,6 +5,7 @@ find_package(SQLite3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)  # the PostgreSQL job store engine
 
 set(SHEARFOIL_VALIJSON_DIR "${PROJECT_SOURCE_DIR}/.deps/valijson/usr/include"
     CACHE PATH "Directory holding valijson/ headers (scripts/setup.sh extracts them)")
@@ -35,7 +36,7 @@ if(SHEARFOIL_SERVICE_SOURCES)
   add_library(shearfoil_service STATIC ${SHEARFOIL_SERVICE_SOURCES})
   target_include_directories(shearfoil_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(shearfoil_service PUBLIC shearfoil_contract SQLite::SQLite3
-                        spdlog::spdlog PkgConfig::HTTPLIB)
+                        spdlog::spdlog PkgConfig::HTTPLIB PkgConfig::LIBPQ)
   set(SHEARFOIL_SERVICE_LIB shearfoil_service)
   find_package(Threads REQUIRED)
   target_link_libraries(shearfoil_service PUBLIC Threads::Threads)

@@ -51,6 +51,8 @@ constexpr const char* usage_text =
     "                               microburst (see 'shearfoil windfield --help')\n"
     "  schema case|result           print the JSON Schema of a case or of a result\n"
     "  serve [options]              run the HTTP service (see 'shearfoil serve --help')\n"
+    "  worker --db URI [options]    run solver threads on a PostgreSQL job store shared with\n"
+    "                               serve processes (see 'shearfoil worker --help')\n"
     "  --version                    print the version\n"
     "  --help                       print this help\n"
     "\n"
@@ -453,6 +455,15 @@ int main(int argc, char** argv) {
       return shearfoil::server::run_service(argc - 2, argv + 2);
 #else
       error_line("serve: not built");
+      return 2;
+#endif
+    }
+    if (command == "worker") {
+#if defined(SHEARFOIL_SERVE_AVAILABLE)
+      // Solver threads on a shared PostgreSQL job store, no HTTP side.
+      return shearfoil::server::run_service(argc - 2, argv + 2, true);
+#else
+      error_line("worker: not built");
       return 2;
 #endif
     }

@@ -15,6 +15,8 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -50,12 +52,15 @@ struct service_hooks {
 
 class service_app {
  public:
+  static constexpr int heartbeat_interval_ms = 2000;
+
   explicit service_app(service_config config, service_hooks hooks = {});
   ~service_app();  // shuts down if still running
   service_app(const service_app&) = delete;
   service_app& operator=(const service_app&) = delete;
 
-  // Opens everything and starts listening; returns the bound port. Throws
+  // Opens everything and starts listening; returns the bound port (0 for a
+  // worker process, config.http false, which listens nowhere). Throws
   // (std::runtime_error or store_error) when the service cannot start.
   int start();
   // The graceful shutdown described above. Returns true when every step ended
@@ -82,6 +87,14 @@ class service_app {
   std::unique_ptr<worker_pool> workers_;
   std::unique_ptr<httplib::Server> server_;
   std::thread listener_;
+  // This process in the store's heartbeat rows (process_heartbeat), renewed
+  // every heartbeat_interval_ms by beat() until shutdown.
+  void beat();
+  std::string identity_;
+  std::thread heartbeat_;
+  std::mutex beat_mutex_;
+  std::condition_variable beat_cv_;
+  bool beat_stop_ = false;
   std::atomic<bool> draining_{false};
   bool stopped_ = false;
   int port_ = 0;

@@ -31,12 +31,27 @@ bool parse_double(const std::string& text, double& out) {
 
 }  // namespace
 
-std::string config_usage() {
+std::string config_usage(bool worker) {
+  if (worker)
+    return "usage: shearfoil worker --db URI [options]\n"
+           "  runs solver threads that claim jobs from a PostgreSQL job store shared with\n"
+           "  'shearfoil serve' processes; no HTTP port (liveness: its heartbeat row,\n"
+           "  shown in /metrics of every API server)\n"
+           "  --db URI          postgresql://user@host:port/dbname (SHEARFOIL_DB)\n"
+           "  --workers N       solver threads, 1 or 2 (SHEARFOIL_WORKERS, default 2)\n"
+           "  --db-pool N       PostgreSQL connections at most (SHEARFOIL_DB_POOL, default 8)\n"
+           "  --lease SECONDS   lease of a claimed job, renewed while it runs (SHEARFOIL_LEASE, default 30)\n"
+           "  --grace SECONDS   on SIGTERM/SIGINT, how long running jobs may finish\n"
+           "                    (SHEARFOIL_GRACE, default 8)\n"
+           "  log level from SPDLOG_LEVEL (default info); logs are JSON lines on stderr\n";
   return "usage: shearfoil serve [options]\n"
          "  --port N          listen port (SHEARFOIL_PORT, default 8080; 0 = any free port)\n"
          "  --bind ADDR       listen address (SHEARFOIL_BIND, default 127.0.0.1)\n"
-         "  --db PATH         SQLite database file (SHEARFOIL_DB, default ./shearfoil.db)\n"
-         "  --workers N       solver threads, 1 or 2 (SHEARFOIL_WORKERS, default 2)\n"
+         "  --db PATH|URI     SQLite database file, or a postgresql:// URI shared with other\n"
+         "                    serve and worker processes (SHEARFOIL_DB, default ./shearfoil.db)\n"
+         "  --workers N       solver threads, 0 to 2 (SHEARFOIL_WORKERS, default 2; 0: API only)\n"
+         "  --db-pool N       PostgreSQL connections at most (SHEARFOIL_DB_POOL, default 8)\n"
+         "  --lease SECONDS   lease of a claimed job, renewed while it runs (SHEARFOIL_LEASE, default 30)\n"
          "  --max-body BYTES  largest request body (SHEARFOIL_MAX_BODY, default 1048576)\n"
          "  --api-token T     require 'Authorization: Bearer T' on POST and DELETE\n"
          "                    (SHEARFOIL_API_TOKEN, default none)\n"
@@ -47,20 +62,24 @@ std::string config_usage() {
 }
 
 config_result parse_config(int argc, const char* const* argv,
-                           const std::function<const char*(const char*)>& getenv) {
+                           const std::function<const char*(const char*)>& getenv, bool worker) {
   static const option_spec specs[] = {
       {"--port", "SHEARFOIL_PORT"},       {"--bind", "SHEARFOIL_BIND"},
       {"--db", "SHEARFOIL_DB"},           {"--workers", "SHEARFOIL_WORKERS"},
       {"--max-body", "SHEARFOIL_MAX_BODY"}, {"--api-token", "SHEARFOIL_API_TOKEN"},
       {"--grace", "SHEARFOIL_GRACE"},     {"--http-threads", "SHEARFOIL_HTTP_THREADS"},
+      {"--db-pool", "SHEARFOIL_DB_POOL"}, {"--lease", "SHEARFOIL_LEASE"},
   };
+  // What `shearfoil worker` takes (it has no HTTP side).
+  auto applies = [worker](std::size_t i) { return !worker || i == 2 || i == 3 || i == 6 || i >= 8; };
+  const char* const command = worker ? "worker" : "serve";
   config_result out;
   service_config cfg;
 
   // Collect values: environment first, then flags override.
   std::vector<std::optional<std::string>> values(std::size(specs));
   for (std::size_t i = 0; i < std::size(specs); ++i)
-    if (const char* v = getenv ? getenv(specs[i].env) : nullptr; v && *v) values[i] = v;
+    if (const char* v = getenv && applies(i) ? getenv(specs[i].env) : nullptr; v && *v) values[i] = v;
 
   for (int a = 0; a < argc; ++a) {
     std::string_view arg = argv[a];
@@ -77,8 +96,8 @@ config_result parse_config(int argc, const char* const* argv,
     }
     std::size_t i = 0;
     while (i < std::size(specs) && name != specs[i].flag) ++i;
-    if (i == std::size(specs)) {
-      out.error = "unknown option '" + std::string(arg) + "' (see shearfoil serve --help)";
+    if (i == std::size(specs) || !applies(i)) {
+      out.error = "unknown option '" + std::string(arg) + "' (see shearfoil " + command + " --help)";
       return out;
     }
     if (has_inline) {
@@ -116,7 +135,7 @@ config_result parse_config(int argc, const char* const* argv,
     return out;
   }
   v = cfg.workers;
-  if (!int_value(3, 1, 1024, v)) return out;
+  if (!int_value(3, worker ? 1 : 0, 1024, v)) return out;
   if (v > max_workers) {
     out.warnings.push_back(where(3) + ": " + std::to_string(v) + " capped at " +
                            std::to_string(max_workers) + " (the solver may use at most 2 cores)");
@@ -138,6 +157,28 @@ config_result parse_config(int argc, const char* const* argv,
   v = cfg.http_threads;
   if (!int_value(7, 4, 1024, v)) return out;
   cfg.http_threads = static_cast<int>(v);
+  v = cfg.db_pool;
+  if (!int_value(8, 1, 256, v)) return out;
+  cfg.db_pool = static_cast<int>(v);
+  if (values[9]) {
+    double l = 0;
+    if (!parse_double(*values[9], l) || l < 0.2 || l > 3600) {
+      out.error = where(9) + ": must be a number of seconds 0.2..3600, got '" + *values[9] + "'";
+      return out;
+    }
+    cfg.lease_seconds = l;
+  }
+  const bool postgres = cfg.db_path.starts_with("postgresql://") || cfg.db_path.starts_with("postgres://");
+  if (worker) {
+    cfg.http = false;
+    if (!postgres) {
+      out.error = where(2) + ": shearfoil worker needs a postgresql:// URI (a SQLite file is served by one "
+                  "process: use shearfoil serve), got '" + cfg.db_path + "'";
+      return out;
+    }
+  } else if (cfg.workers == 0 && !postgres) {
+    out.warnings.push_back(where(3) + ": 0 on a SQLite file: no process will run the jobs");
+  }
 
   out.config = cfg;
   return out;

@@ -3,8 +3,13 @@
 //
 //   --port N         SHEARFOIL_PORT         8080 (0 picks a free port)
 //   --bind ADDR      SHEARFOIL_BIND         127.0.0.1 (the container uses 0.0.0.0)
-//   --db PATH        SHEARFOIL_DB           ./shearfoil.db
-//   --workers N      SHEARFOIL_WORKERS      2; solver threads, capped at 2
+//   --db PATH|URI    SHEARFOIL_DB           ./shearfoil.db; a SQLite file, or a
+//                                           postgresql:// URI (libpq's syntax)
+//   --workers N      SHEARFOIL_WORKERS      2; solver threads, capped at 2 (0: none,
+//                                           an API-only server on PostgreSQL)
+//   --db-pool N      SHEARFOIL_DB_POOL      8; PostgreSQL connections at most
+//   --lease SECONDS  SHEARFOIL_LEASE        30; how long a claimed job stays with a
+//                                           worker that stops renewing it
 //   --max-body BYTES SHEARFOIL_MAX_BODY     1048576
 //   --api-token T    SHEARFOIL_API_TOKEN    none; when set, mutating requests need
 //                                           "Authorization: Bearer T"
@@ -30,13 +35,16 @@ struct service_config {
   std::string api_token;  // empty: no authentication
   double grace_seconds = 8.0;
   int http_threads = 64;
+  int db_pool = 8;
+  double lease_seconds = 30.0;
+  // `shearfoil worker`: solver threads and their supervisor only, no HTTP port.
+  bool http = true;
   // Not flags: tuning that tests may change.
   int keep_alive_seconds = 2;
   int max_batch = 1000;
   std::size_t max_windfield_body = 16u << 20;  // POST /v1/windfields (issue 4: 16 MiB)
   int max_attempts = 3;
   int busy_timeout_ms = 5000;  // SQLite busy_timeout: waiting on another process's write lock
-  double lease_seconds = 30.0;
   double progress_interval_seconds = 0.2;
 };
 
@@ -49,11 +57,12 @@ struct config_result {
   bool help = false;                     // --help was asked for
 };
 
-// Parses the arguments after "serve". `getenv` is injectable for tests.
+// Parses the arguments after "serve" (or after "worker", with `worker`
+// true: the HTTP flags are then refused). `getenv` is injectable for tests.
 config_result parse_config(int argc, const char* const* argv,
-                           const std::function<const char*(const char*)>& getenv);
+                           const std::function<const char*(const char*)>& getenv, bool worker = false);
 
-// The --help text.
-std::string config_usage();
+// The --help text of serve (or worker).
+std::string config_usage(bool worker = false);
 
 }  // namespace shearfoil::server

@@ -1,44 +1,38 @@
-// The job queue and its results, and the stored wind fields, in one SQLite
-// database file (WAL mode).
+// The job store: the one interface the service code (HTTP layer, workers,
+// metrics) sees for the job queue, its results and the stored wind fields.
+// Two engines implement it, chosen by the location given to open_job_store():
+//   - a file path: SQLite, one database file in WAL mode, one serving process
+//     (job_store_sqlite.cpp);
+//   - a postgresql:// (or postgres://) URI in libpq's syntax: PostgreSQL,
+//     shared by any number of API and worker processes on any machines
+//     (job_store_postgres.cpp).
 //
-// This is the only state shared by the HTTP threads and the workers: a job's
-// case, status, progress, error and result all live in the database, so a
-// restart (or a crash) loses nothing that was acknowledged. Every status change
-// is one BEGIN IMMEDIATE transaction; a claim takes a lease (owner + expiry)
-// in the same transaction that marks the job running, and completion writes the
-// result row and the status together, guarded by that lease, so a job that was
-// requeued behind a worker's back can never get a second result.
+// The store is the only state shared by the HTTP threads and the workers: a
+// job's case, status, progress, error and result all live in the database, so
+// a restart (or a crash) loses nothing that was acknowledged. A claim takes a
+// lease (owner + expiry) in the same transaction that marks the job running;
+// completion writes the result row and the status together, guarded by that
+// lease, so a job that was requeued behind a worker's back can never get a
+// second result, whichever process holds the stale lease.
 //
-// Threading: a job_store is shared by all threads. It keeps a small pool of
-// connections (one per thread that is using the store at that moment, each
-// with its own prepared statements and busy_timeout); writers in this process
-// are serialised by a mutex before they reach SQLite, so its busy handler (which
-// sleeps in steps of milliseconds) is only met when another process writes.
+// Threading: a job_store is shared by all threads of a process; each engine
+// keeps its own pool of connections.
 //
-// Faults: every failure of SQLite surfaces as store_error carrying the SQLite
-// result code (SQLITE_BUSY, SQLITE_FULL, ...), after the transaction has been
-// rolled back. store_options has seams for tests: a clock, a hook that can fail
-// any transaction before it starts or just before it commits, and a page limit
-// that makes SQLite report a full disk for real.
-//
-// Schema versions (PRAGMA user_version): 1 = issue 3; 2 = issue 4 (jobs.kind,
-// sweep rows and progress columns, the windfields table). Opening an older
-// file upgrades it in place in the opening transaction; a newer one is refused.
+// Faults: every failure surfaces as store_error, after the transaction has
+// been rolled back. store_options has seams for tests: a clock and a hook
+// that can fail any transaction before it starts or just before it commits.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
-
-struct sqlite3;
 
 namespace shearfoil::server {
 
@@ -50,15 +44,34 @@ inline bool is_terminal(job_status s) {
   return s == job_status::succeeded || s == job_status::failed || s == job_status::canceled;
 }
 
-// A failed SQLite call. code() is the primary SQLite result code.
+// A failed store operation. kind() says what the caller can do about it;
+// code() is the SQLite primary result code for the SQLite engine (0 for the
+// PostgreSQL engine, whose SQLSTATE is in sqlstate()).
 class store_error : public std::runtime_error {
  public:
-  store_error(int code, const std::string& what) : std::runtime_error(what), code_(code) {}
+  enum class kind {
+    busy,         // locked by another writer: try again shortly
+    unavailable,  // the database server cannot be reached (restart, network): try again later
+    disk_full,    // the database cannot grow
+    schema,       // the database's schema is newer than this program, or unusable
+    other,
+  };
+  // An SQLite result code; its kind follows from it.
+  store_error(int sqlite_code, const std::string& what);
+  store_error(kind k, const std::string& what, std::string sqlstate = {})
+      : std::runtime_error(what), kind_(k), sqlstate_(std::move(sqlstate)) {}
   int code() const { return code_; }
-  bool busy() const;       // SQLITE_BUSY or SQLITE_LOCKED: try again later
-  bool disk_full() const;  // SQLITE_FULL
+  kind what_kind() const { return kind_; }
+  const std::string& sqlstate() const { return sqlstate_; }
+  // Worth retrying later (busy or unavailable): the API answers 503 + Retry-After.
+  bool busy() const { return kind_ == kind::busy || kind_ == kind::unavailable; }
+  bool unavailable() const { return kind_ == kind::unavailable; }
+  bool disk_full() const { return kind_ == kind::disk_full; }
+
  private:
-  int code_;
+  int code_ = 0;
+  kind kind_ = kind::other;
+  std::string sqlstate_;
 };
 
 // The coefficients of a succeeded job, kept beside the result so that a job
@@ -150,103 +163,154 @@ struct windfield_page {
 enum class cancel_outcome { not_found, canceled, requested, already_canceled, finished };
 enum class remove_outcome { not_found, removed, not_finished };
 
+// A process using the store, as its heartbeat row shows it (PostgreSQL: a
+// row of the `processes` table, renewed every few seconds; SQLite: only this
+// process, kept in memory).
+struct process_heartbeat {
+  std::string id;    // the lease-owner prefix of its workers ("host:pid:random")
+  std::string role;  // "api" (serve --workers 0), "api+worker" (serve), "worker"
+  std::string host;
+  int pid = 0;
+  int workers = 0;  // solver threads
+  int busy = 0;     // of which are running a job now
+  std::int64_t started_ms = 0, seen_ms = 0;  // milliseconds since the epoch
+};
+
+// What other processes did, delivered by engines shared between processes
+// (PostgreSQL LISTEN/NOTIFY) on a thread of the store's own.
+struct store_events {
+  std::function<void()> work;                     // jobs may be queued
+  std::function<void(std::int64_t id)> cancel;    // a cancel was requested for a running job
+  std::function<void(bool connected)> connection; // the notification channel was lost / is back
+};
+
 struct store_options {
-  std::string path;             // database file, created when missing
-  int busy_timeout_ms = 5000;   // how long SQLite waits for another process's lock
-  bool synchronous_full = false;  // PRAGMA synchronous=FULL (fsync every commit)
+  // Where: a SQLite database file (created when missing), or a PostgreSQL URI
+  // (postgresql://user[:password]@host[:port]/dbname[?param=value...], libpq's
+  // syntax; the password may also come from PGPASSWORD or ~/.pgpass).
+  std::string path;
+  int busy_timeout_ms = 5000;   // SQLite: how long to wait for another process's lock
+  bool synchronous_full = false;  // SQLite: PRAGMA synchronous=FULL (fsync every commit)
   // SQLite's automatic checkpoint runs inside the commit that crosses 1000 WAL
   // pages, fsync included, while this process's writers wait. false turns it
   // off: the owner then calls checkpoint() from a thread of its own.
   bool auto_checkpoint = true;
+  int pool_size = 8;  // PostgreSQL: connections at most (the listener's not counted)
+  // PostgreSQL: after a failed connection attempt, the next one waits this
+  // long, doubling up to reconnect_max_ms; requests meanwhile fail at once
+  // with store_error(unavailable).
+  std::int64_t reconnect_min_ms = 100, reconnect_max_ms = 5000;
   // Test seams.
   std::function<std::int64_t()> clock = {};  // milliseconds since the epoch; default: system clock
   // Called with the operation name before each write transaction begins
   // ("submit", "claim", ...) and with "commit:<name>" just before it commits;
-  // a non-zero SQLite code makes that step fail as if SQLite had returned it.
+  // a non-zero SQLite result code (SQLITE_BUSY, SQLITE_FULL, ...) makes that
+  // step fail as if the database had returned it, on either engine.
   std::function<int(std::string_view operation)> fault = {};
-  std::optional<std::int64_t> max_page_count = {};  // PRAGMA max_page_count on every connection
+  std::optional<std::int64_t> max_page_count = {};  // SQLite: PRAGMA max_page_count on every connection
 };
+
+// True when `location` names a PostgreSQL database (postgresql:// or postgres://).
+bool is_postgres_location(std::string_view location);
+// The location with any password replaced by "***", for logs and messages.
+std::string redact_location(std::string_view location);
 
 class job_store {
  public:
-  // Opens (and creates or migrates) the database. Throws store_error.
-  explicit job_store(store_options options);
-  ~job_store();
+  virtual ~job_store() = default;
   job_store(const job_store&) = delete;
   job_store& operator=(const job_store&) = delete;
 
   // Inserts the jobs in one transaction (all or none). With a key: a key seen
   // before with the same request_hash replays its jobs, with a different hash
-  // is a conflict; otherwise the key is recorded with the new jobs.
-  submit_outcome submit(std::span<const new_job> jobs, const std::optional<idempotency>& key);
+  // is a conflict; otherwise the key is recorded with the new jobs. Two
+  // processes submitting the same new key at once: one creates, the other
+  // replays (or conflicts).
+  virtual submit_outcome submit(std::span<const new_job> jobs, const std::optional<idempotency>& key) = 0;
 
   // Claims the highest-priority oldest queued job for `owner`, leasing it for
-  // lease_ms, and counts an attempt. One transaction (UPDATE ... RETURNING).
-  std::optional<claimed_job> claim(std::string_view owner, std::int64_t lease_ms);
+  // lease_ms, and counts an attempt. One short transaction; concurrent claims
+  // by any number of processes never return the same job.
+  virtual std::optional<claimed_job> claim(std::string_view owner, std::int64_t lease_ms) = 0;
 
   // The following act only while `owner` holds the job's lease (status running,
   // lease_owner = owner); they return false when it does not (the job was
   // requeued, canceled or deleted meanwhile).
-  bool renew_lease(std::int64_t id, std::string_view owner, std::int64_t lease_ms);
-  bool record_progress(std::int64_t id, std::string_view owner, int iteration, double residual);
-  bool record_sweep_progress(std::int64_t id, std::string_view owner, const sweep_progress& progress);
-  bool complete(std::int64_t id, std::string_view owner, const std::string& result_json,
-                const result_summary& summary, double solve_ms);
-  bool fail(std::int64_t id, std::string_view owner, const std::string& error);
+  virtual bool renew_lease(std::int64_t id, std::string_view owner, std::int64_t lease_ms) = 0;
+  virtual bool record_progress(std::int64_t id, std::string_view owner, int iteration, double residual) = 0;
+  virtual bool record_sweep_progress(std::int64_t id, std::string_view owner, const sweep_progress& progress) = 0;
+  virtual bool complete(std::int64_t id, std::string_view owner, const std::string& result_json,
+                        const result_summary& summary, double solve_ms) = 0;
+  virtual bool fail(std::int64_t id, std::string_view owner, const std::string& error) = 0;
   // Ends the job canceled. A sweep canceled between stations keeps the rows it
   // has: pass its partial result and summary, stored as a succeeded job's are.
-  bool finish_canceled(std::int64_t id, std::string_view owner,
-                       const std::optional<std::string>& partial_result = std::nullopt,
-                       const result_summary& summary = {});
+  virtual bool finish_canceled(std::int64_t id, std::string_view owner,
+                               const std::optional<std::string>& partial_result = std::nullopt,
+                               const result_summary& summary = {}) = 0;
   // Puts a running job back in the queue (shutdown); the attempt it used is
   // given back, since the job itself did nothing wrong.
-  bool release(std::int64_t id, std::string_view owner);
+  virtual bool release(std::int64_t id, std::string_view owner) = 0;
 
-  // Start-up recovery: every job still `running` was left by a process that
-  // died. It goes back to the queue, or to failed once it has used
-  // max_attempts, or to canceled when a cancel was requested. Returns how many.
-  int recover_abandoned(int max_attempts);
+  // Start-up recovery of jobs left `running` by a process that died: back to
+  // the queue, or to failed once they used max_attempts, or to canceled when a
+  // cancel was requested. Returns how many. SQLite (one process per file):
+  // every running job. PostgreSQL (shared): only jobs whose lease expired,
+  // since other live processes hold the others.
+  virtual int recover_abandoned(int max_attempts) = 0;
   // The same for running jobs whose lease has expired (a stuck or lost worker).
-  int recover_expired(int max_attempts);
+  virtual int recover_expired(int max_attempts) = 0;
 
-  cancel_outcome cancel(std::int64_t id);
-  bool cancel_requested(std::int64_t id);
-  remove_outcome remove(std::int64_t id, job_status* status_out = nullptr);
+  virtual cancel_outcome cancel(std::int64_t id) = 0;
+  virtual bool cancel_requested(std::int64_t id) = 0;
+  virtual remove_outcome remove(std::int64_t id, job_status* status_out = nullptr) = 0;
 
-  std::optional<job_record> get(std::int64_t id, bool with_case = false);
-  std::optional<std::string> result(std::int64_t id);
+  virtual std::optional<job_record> get(std::int64_t id, bool with_case = false) = 0;
+  virtual std::optional<std::string> result(std::int64_t id) = 0;
   // Newest first; `before` is an exclusive upper bound on the id.
-  job_page list(std::optional<job_status> status, int limit, std::optional<std::int64_t> before);
-  std::map<job_status, std::int64_t> counts();
+  virtual job_page list(std::optional<job_status> status, int limit, std::optional<std::int64_t> before) = 0;
+  virtual std::map<job_status, std::int64_t> counts() = 0;
 
   // Wind fields (POST /v1/windfields): immutable once stored. The document is
   // the contract's normalized JSON text; the metadata columns repeat what a
   // listing shows so that listing never reads the (up to ~10 MB) document.
   // insert_windfield assigns id and created_ms and returns the stored row.
-  windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json);
-  std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document);
-  windfield_page list_windfields(int limit, int offset);  // newest first
+  virtual windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json) = 0;
+  virtual std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document) = 0;
+  virtual windfield_page list_windfields(int limit, int offset) = 0;  // newest first
+
+  // Process liveness: upserts this process's row with seen_ms = now; drops it
+  // (clean exit); lists the processes seen within max_age_ms.
+  virtual void heartbeat(const process_heartbeat& self) = 0;
+  virtual void remove_heartbeat(const std::string& id) = 0;
+  virtual std::vector<process_heartbeat> processes(std::int64_t max_age_ms) = 0;
+
+  // Starts delivering other processes' events (see store_events); a no-op for
+  // an engine only one process uses. Call at most once, before the workers start.
+  virtual void subscribe(store_events events) { (void)events; }
 
   // Performs a small write transaction; throws when the database is not writable.
-  void probe_writable();
-  // Moves the WAL into the database file without blocking writers.
-  void checkpoint();
+  virtual void probe_writable() = 0;
+  // Moves SQLite's WAL into the database file without blocking writers (a
+  // no-op elsewhere).
+  virtual void checkpoint() {}
+
+  // "sqlite" or "postgresql".
+  virtual const char* engine() const = 0;
+  // True when several processes may use this database at once (PostgreSQL).
+  virtual bool shared() const = 0;
 
   std::int64_t now_ms() const;
   const std::string& path() const { return options_.path; }
+  const store_options& options() const { return options_; }
 
-  struct connection;  // one SQLite connection and its prepared statements
-
- private:
-  class lease;  // RAII loan of a connection from the pool
-  lease borrow();
-  template <class F>
-  auto write(std::string_view operation, F&& body);
-
+ protected:
+  explicit job_store(store_options options) : options_(std::move(options)) {}
   store_options options_;
-  std::mutex pool_mutex_;
-  std::vector<std::unique_ptr<connection>> idle_;
-  std::mutex write_mutex_;
 };
+
+// Opens (and creates or migrates) the database `options.path` names, with the
+// engine its form selects. Throws store_error; a schema newer than this
+// program's is kind::schema with a one-line message.
+std::unique_ptr<job_store> open_job_store(store_options options);
 
 }  // namespace shearfoil::server

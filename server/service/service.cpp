@@ -81,27 +81,39 @@ service_app::~service_app() {
 }
 
 int service_app::start() {
-  lock_ = std::make_unique<file_lock>(config_.db_path);
+  // One process per SQLite file; a PostgreSQL database is shared by design.
+  if (!is_postgres_location(config_.db_path)) lock_ = std::make_unique<file_lock>(config_.db_path);
   store_options so;
   so.path = config_.db_path;
   so.busy_timeout_ms = config_.busy_timeout_ms;
   so.auto_checkpoint = false;  // the workers' supervisor checkpoints, off the commit path
-  store_ = std::make_unique<job_store>(so);
+  so.pool_size = config_.db_pool;
+  store_ = open_job_store(so);
   if (int n = store_->recover_abandoned(config_.max_attempts); n > 0)
     log_event(spdlog::level::warn, "requeued jobs left running by a previous process",
-              {{"jobs", n}, {"db", config_.db_path}});
+              {{"jobs", n}, {"db", redact_location(config_.db_path)}});
+  identity_ = process_identity();
 
   worker_options wo;
   wo.count = std::min(config_.workers, max_workers);
   wo.lease_ms = static_cast<std::int64_t>(config_.lease_seconds * 1000);
   wo.progress_interval_ms = static_cast<std::int64_t>(config_.progress_interval_seconds * 1000);
   wo.max_attempts = config_.max_attempts;
-  wo.owner_prefix = process_identity();
+  wo.owner_prefix = identity_;
   wo.solve = hooks_.solve;
   wo.checkpoint = true;
   workers_ = std::make_unique<worker_pool>(*store_, metrics_, wo);
   workers_->on_finished([this](std::int64_t id) { waiters_.notify(id); });
+  // Other processes' submissions and cancels (PostgreSQL LISTEN/NOTIFY): wake
+  // the workers, stop a running solve.
+  store_->subscribe({[this] { workers_->notify(); }, [this](std::int64_t id) { workers_->request_cancel(id); },
+                     [](bool connected) {
+                       log_event(connected ? spdlog::level::info : spdlog::level::warn,
+                                 connected ? "job store notifications restored" : "job store notifications lost", {});
+                     }});
   workers_->start();
+  heartbeat_ = std::thread([this] { beat(); });
+  if (!config_.http) return 0;
 
   server_ = std::make_unique<httplib::Server>();
   const int threads = config_.http_threads;
@@ -142,6 +154,30 @@ int service_app::start() {
   return port_;
 }
 
+void service_app::beat() {
+  char host[256] = "host";
+  gethostname(host, sizeof host - 1);
+  process_heartbeat self;
+  self.id = identity_;
+  self.role = !config_.http ? "worker" : config_.workers > 0 ? "api+worker" : "api";
+  self.host = host;
+  self.pid = static_cast<int>(getpid());
+  self.workers = std::min(config_.workers, max_workers);
+  self.started_ms = store_->now_ms();
+  std::unique_lock lock(beat_mutex_);
+  while (!beat_stop_) {
+    self.busy = workers_ ? workers_->busy() : 0;
+    lock.unlock();
+    try {
+      store_->heartbeat(self);
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::debug, "heartbeat not written", {{"error", e.what()}});
+    }
+    lock.lock();
+    beat_cv_.wait_for(lock, std::chrono::milliseconds(heartbeat_interval_ms), [&] { return beat_stop_; });
+  }
+}
+
 bool service_app::shutdown() {
   if (stopped_) return true;
   stopped_ = true;
@@ -157,6 +193,19 @@ bool service_app::shutdown() {
       workers_->interrupt();
     }
     in_time = workers_->join(t0 + seconds(0.9 * grace));
+  }
+  if (heartbeat_.joinable()) {
+    {
+      std::lock_guard lock(beat_mutex_);
+      beat_stop_ = true;
+    }
+    beat_cv_.notify_all();
+    heartbeat_.join();
+    try {
+      store_->remove_heartbeat(identity_);
+    } catch (const std::exception&) {
+      // Its row goes stale and drops out of /metrics by itself.
+    }
   }
   if (store_) {
     try {
@@ -175,15 +224,16 @@ bool service_app::shutdown() {
 
 // ------------------------------------------------------------------ run_service
 
-int run_service(int argc, char** argv) {
+int run_service(int argc, char** argv, bool worker) {
   setup_logging();
-  auto parsed = parse_config(argc, argv, [](const char* name) { return std::getenv(name); });
+  const char* const command = worker ? "worker" : "serve";
+  auto parsed = parse_config(argc, argv, [](const char* name) { return std::getenv(name); }, worker);
   if (parsed.help) {
-    std::fputs(config_usage().c_str(), stdout);
+    std::fputs(config_usage(worker).c_str(), stdout);
     return 0;
   }
   if (!parsed.config) {
-    std::fprintf(stderr, "shearfoil serve: %s\n", parsed.error.c_str());
+    std::fprintf(stderr, "shearfoil %s: %s\n", command, parsed.error.c_str());
     return 2;
   }
   for (auto& w : parsed.warnings) log_event(spdlog::level::warn, w, {});
@@ -214,20 +264,24 @@ int run_service(int argc, char** argv) {
     port = app.start();
   } catch (const std::exception& e) {
     log_event(spdlog::level::critical, "cannot start", {{"error", e.what()}});
-    std::fprintf(stderr, "shearfoil serve: %s\n", e.what());
+    std::fprintf(stderr, "shearfoil %s: %s\n", command, e.what());
     return 1;
   }
-  log_event(spdlog::level::info, "listening",
-            {{"bind", cfg.bind}, {"port", port}, {"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
-             {"db", cfg.db_path}, {"workers", cfg.workers}, {"http_threads", cfg.http_threads},
-             {"auth", !cfg.api_token.empty()}, {"grace_seconds", cfg.grace_seconds}});
+  if (worker)
+    log_event(spdlog::level::info, "working",
+              {{"db", redact_location(cfg.db_path)}, {"workers", cfg.workers}, {"grace_seconds", cfg.grace_seconds}});
+  else
+    log_event(spdlog::level::info, "listening",
+              {{"bind", cfg.bind}, {"port", port}, {"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
+               {"db", redact_location(cfg.db_path)}, {"workers", cfg.workers}, {"http_threads", cfg.http_threads},
+               {"auth", !cfg.api_token.empty()}, {"grace_seconds", cfg.grace_seconds}});
 
   int signal_number = 0;
   while (signal_number == 0) {
     timespec tick{0, 250 * 1000 * 1000};
     int sig = sigtimedwait(&stop_signals, nullptr, &tick);
     if (sig == SIGTERM || sig == SIGINT) signal_number = sig;
-    else if (!app.listening()) {
+    else if (!worker && !app.listening()) {
       log_event(spdlog::level::critical, "HTTP server stopped unexpectedly", {});
       return 1;
     }

@@ -249,6 +249,7 @@ void worker_pool::run(slot& s) {
 void worker_pool::execute(slot& s, const claimed_job& job) {
   s.cancel = false;
   s.interrupted = false;
+  s.lost = false;
   {
     std::lock_guard lock(mutex_);
     s.job = job.id;
@@ -315,6 +316,10 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
 
   auto finish_canceled = [&](const std::optional<std::string>& partial, const result_summary& summary) {
     const double seconds = seconds_since(t0);
+    if (s.lost) {
+      log_event(spdlog::level::warn, "job's lease was lost; stopped without writing a result", {{"job", job.id}});
+      return;
+    }
     if (s.interrupted) {
       persist("release", [&] { return store_.release(job.id, owner); });
       log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", job.id}});
@@ -444,7 +449,13 @@ void worker_pool::supervise() {
       if (id == 0) continue;
       try {
         if (!s->cancel && store_.cancel_requested(id)) s->cancel = true;
-        if (renew) store_.renew_lease(id, s->owner, options_.lease_ms);
+        if (renew && !store_.renew_lease(id, s->owner, options_.lease_ms) && s->job.load() == id) {
+          // Expired and taken over (this process was stopped or cut off
+          // longer than the lease): stop solving; nothing will be written.
+          log_event(spdlog::level::warn, "lease lost; stopping the job", {{"job", id}, {"worker", s->owner}});
+          s->lost = true;
+          s->cancel = true;
+        }
       } catch (const std::exception& e) {
         log_event(spdlog::level::warn, "lease upkeep failed", {{"job", id}, {"error", e.what()}});
       }

@@ -15,7 +15,10 @@
 // canceled ends it `canceled` -- a sweep keeps the rows it finished as its
 // result -- or puts it back in the queue when the cancel came from shutdown;
 // any other status, an invalid stored case or an exception from the solver
-// ends it `failed` with the reason. A worker thread survives all of these. When the store cannot be
+// ends it `failed` with the reason. A worker thread survives all of these.
+// A worker whose lease renewal finds the lease gone (it expired while the
+// process was stopped or cut off, and another process requeued the job)
+// stops the solve and writes nothing: the job belongs to its new attempt. When the store cannot be
 // written (busy, disk full) the worker keeps the outcome and retries with
 // backoff; if it gives up, the lease expires and the job runs again.
 #pragma once
@@ -91,6 +94,7 @@ class worker_pool {
     std::atomic<std::int64_t> job{0};
     std::atomic<bool> cancel{false};
     std::atomic<bool> interrupted{false};  // the cancel came from shutdown
+    std::atomic<bool> lost{false};         // the lease could not be renewed: another process may own the job
     std::string owner;
     std::atomic<bool> exited{false};
   };

@@ -39,6 +39,21 @@ endforeach()
 # These run the real executable (`shearfoil solve` for comparison, `serve` as a subprocess).
 add_dependencies(service_process_test shearfoil)
 add_dependencies(service_api_test shearfoil)
+# The same suites again on PostgreSQL: one throw-away cluster for the whole
+# run (a CTest fixture around tests/support/pg_cluster.sh), a fresh database
+# per test (test_database.hpp). Test names get the prefix "pg.".
+set(_pg_state "${CMAKE_CURRENT_BINARY_DIR}/pg-test")
+add_test(NAME pg_cluster_start COMMAND bash "${PROJECT_SOURCE_DIR}/tests/support/pg_cluster.sh" start "${_pg_state}")
+add_test(NAME pg_cluster_stop COMMAND bash "${PROJECT_SOURCE_DIR}/tests/support/pg_cluster.sh" stop "${_pg_state}")
+set_tests_properties(pg_cluster_start PROPERTIES FIXTURES_SETUP pg_cluster TIMEOUT 120)
+set_tests_properties(pg_cluster_stop PROPERTIES FIXTURES_CLEANUP pg_cluster)
+foreach(t service_job_store_test service_api_test service_sweep_api_test service_fuzz_test service_workers_test)
+  gtest_discover_tests(${t} TEST_PREFIX "pg." DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED pg_cluster
+               ENVIRONMENT "SHEARFOIL_TEST_ENGINE=postgresql"
+               ENVIRONMENT_MODIFICATION "SHEARFOIL_TEST_PG_URI_FILE=set:${_pg_state}/uri")
+endforeach()
+
 # `ctest -L service` runs every test of this directory (test names are the
 # GoogleTest suite.test names, which do not say "service").
 set_property(DIRECTORY PROPERTY LABELS service)

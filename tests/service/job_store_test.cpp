@@ -1,11 +1,18 @@
-// The job store against a real SQLite file in a temporary directory: claims,
-// completion, recovery, idempotency, pagination, and faults (SQLITE_BUSY from
-// a competing connection, a full disk, failures injected before and at commit).
+// The job store against a real database: a SQLite file in a temporary
+// directory, or a fresh database of a real PostgreSQL server (CTest runs this
+// suite once per engine, see test_database.hpp): claims, completion, recovery,
+// idempotency, pagination, and faults (failures injected before and at commit;
+// for SQLite also SQLITE_BUSY from a competing connection and a full disk; for
+// PostgreSQL migrations under their advisory lock, claims by many stores,
+// notifications).
 #include <gtest/gtest.h>
+#include <libpq-fe.h>
 #include <sqlite3.h>
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -30,6 +37,17 @@ std::int64_t submit_one(job_store& s, const std::string& text = "{}", int priori
 
 // Runs one query on a raw connection and returns the first column of each row.
 std::vector<std::string> query(const std::string& path, const std::string& sql) {
+  if (is_postgres_location(path)) {
+    std::vector<std::string> rows;
+    PGconn* c = PQconnectdb(path.c_str());
+    PGresult* r = PQexec(c, sql.c_str());
+    EXPECT_TRUE(PQresultStatus(r) == PGRES_TUPLES_OK || PQresultStatus(r) == PGRES_COMMAND_OK)
+        << sql << ": " << PQresultErrorMessage(r);
+    for (int i = 0; i < PQntuples(r); ++i) rows.push_back(PQgetisnull(r, i, 0) ? "NULL" : PQgetvalue(r, i, 0));
+    PQclear(r);
+    PQfinish(c);
+    return rows;
+  }
   sqlite3* db = nullptr;
   EXPECT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
   std::vector<std::string> rows;
@@ -62,8 +80,8 @@ std::string plan(const std::string& path, const std::string& sql) {
 class JobStore : public ::testing::Test {
  protected:
   void SetUp() override {
-    options.path = dir.file("jobs.db");
-    store = std::make_unique<job_store>(options);
+    options.path = dir.db();
+    store = open_job_store(options);
   }
   temp_dir dir;
   store_options options;
@@ -71,6 +89,7 @@ class JobStore : public ::testing::Test {
 };
 
 TEST_F(JobStore, CreatesWalDatabaseWithIndexesTheQueriesUse) {
+  SKIP_UNLESS_SQLITE();
   EXPECT_EQ(query(options.path, "PRAGMA journal_mode"), std::vector<std::string>{"wal"});
   // The claim's subquery walks the partial queue index; listings by status use
   // (status, id); unfiltered listings walk the rowid backwards.
@@ -100,11 +119,12 @@ TEST_F(JobStore, SubmitGetAndPersistAcrossReopen) {
   EXPECT_EQ(r->attempts, 0);
   EXPECT_FALSE(store->get(9999));
   store.reset();
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   EXPECT_EQ(store->counts()[job_status::queued], 3);
 }
 
 TEST(JobStoreMigration, AFileWithoutTheNameColumnIsUpgraded) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   const std::string path = dir.file("old.db");
   sqlite3* db = nullptr;
@@ -124,7 +144,8 @@ TEST(JobStoreMigration, AFileWithoutTheNameColumnIsUpgraded) {
   sqlite3_close(db);
   store_options o;
   o.path = path;
-  job_store store(o);
+  auto opened = open_job_store(o);
+  job_store& store = *opened;
   EXPECT_EQ(store.counts()[job_status::queued], 1);
   new_job j{"{}", 0, "named"};
   auto id = store.submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
@@ -168,11 +189,12 @@ TEST_F(JobStore, WindFieldsAreStoredListedNewestFirstAndReadBack) {
   page = store->list_windfields(10, 4);
   ASSERT_EQ(page.items.size(), 1u);
   EXPECT_EQ(page.items[0].id, ids[0]);
-  // A listing never reads the documents.
-  const auto p = plan(options.path, "SELECT id, name FROM windfields ORDER BY id DESC LIMIT 2 OFFSET 0");
-  EXPECT_EQ(p.find("TEMP B-TREE"), std::string::npos) << p;
+  if (!is_postgres_location(options.path)) {  // a listing never reads the documents
+    const auto p = plan(options.path, "SELECT id, name FROM windfields ORDER BY id DESC LIMIT 2 OFFSET 0");
+    EXPECT_EQ(p.find("TEMP B-TREE"), std::string::npos) << p;
+  }
   store.reset();
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   EXPECT_EQ(store->list_windfields(10, 0).total, 5);
 }
 
@@ -201,7 +223,7 @@ TEST_F(JobStore, SweepProgressSummariesAndCanceledSweepsKeepTheirRows) {
   EXPECT_EQ(r->summary->rows, 40);
   EXPECT_EQ(r->summary->failed_rows, 37);
   EXPECT_EQ(store->result(id), "{\"status\":\"canceled\"}");
-  EXPECT_EQ(query(options.path, "SELECT cl IS NULL FROM jobs WHERE id = " + std::to_string(id)),
+  EXPECT_EQ(query(options.path, "SELECT count(*) FROM jobs WHERE cl IS NULL AND id = " + std::to_string(id)),
             std::vector<std::string>{"1"});
 
   // A succeeded sweep; a requeue clears the progress.
@@ -222,10 +244,11 @@ TEST_F(JobStore, SweepProgressSummariesAndCanceledSweepsKeepTheirRows) {
 TEST(JobStoreFaults, AFailedWindFieldInsertStoresNothing) {
   temp_dir dir;
   store_options o;
-  o.path = dir.file("jobs.db");
+  o.path = dir.db();
   std::atomic<int> fail_with{SQLITE_OK};
   o.fault = [&](std::string_view op) { return op == "commit:windfield_insert" ? fail_with.load() : SQLITE_OK; };
-  job_store store(o);
+  auto opened = open_job_store(o);
+  job_store& store = *opened;
   windfield_meta m;
   m.nx = m.nz = 2;
   fail_with = SQLITE_FULL;
@@ -243,12 +266,13 @@ TEST(JobStoreFaults, AFailedWindFieldInsertStoresNothing) {
 }
 
 TEST(JobStoreMigration, AVersionOneFileGainsTheWindfieldsTableAndSweepColumns) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   const std::string path = dir.file("v1.db");
   {
     store_options o;
     o.path = path;
-    job_store fresh(o);  // today's schema ...
+    auto fresh = open_job_store(o);  // today's schema ...
   }
   // ... taken back to version 1: no windfields table, no sweep columns.
   sqlite3* db = nullptr;
@@ -266,7 +290,8 @@ TEST(JobStoreMigration, AVersionOneFileGainsTheWindfieldsTableAndSweepColumns) {
   ASSERT_TRUE(query(path, "SELECT name FROM sqlite_master WHERE name = 'windfields'").empty());
   store_options o;
   o.path = path;
-  job_store store(o);
+  auto opened = open_job_store(o);
+  job_store& store = *opened;
   EXPECT_EQ(query(path, "PRAGMA user_version"), std::vector<std::string>{"2"});
   EXPECT_EQ(store.get(1)->kind, "");
   EXPECT_EQ(store.counts()[job_status::queued], 1);
@@ -277,8 +302,8 @@ TEST(JobStoreMigration, AVersionOneFileGainsTheWindfieldsTableAndSweepColumns) {
   auto id = store.submit(std::span<const new_job>(&j, 1), std::nullopt).ids.at(0);
   EXPECT_EQ(store.get(id)->kind, "polar");
   // Opening it again changes nothing.
-  job_store again(o);
-  EXPECT_EQ(again.list_windfields(10, 0).total, 1);
+  auto again = open_job_store(o);
+  EXPECT_EQ(again->list_windfields(10, 0).total, 1);
   EXPECT_EQ(query(path, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
 }
 
@@ -338,7 +363,8 @@ TEST_F(JobStore, FailAndCancelFinishOnlyUnderTheLease) {
 
 TEST_F(JobStore, TwoConnectionsAndTwoStoresClaimWithoutDuplicates) {
   store->submit(make_jobs(2000), std::nullopt);
-  job_store other(options);  // a second store on the same file, like another process
+  auto other_store = open_job_store(options);  // a second store on the same database, like another process
+  job_store& other = *other_store;
   std::vector<std::int64_t> got[4];
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
@@ -363,12 +389,19 @@ TEST_F(JobStore, TwoConnectionsAndTwoStoresClaimWithoutDuplicates) {
   EXPECT_EQ(query(options.path, "SELECT count(*) FROM results"), std::vector<std::string>{"2000"});
 }
 
+// Jobs a dead process left running, their leases run out (SQLite recovers
+// them at start-up even before: one process per file; PostgreSQL only then,
+// since a live process may hold them -- see the next test).
 TEST_F(JobStore, RecoveryRequeuesAbandonedJobsAndFailsThemAfterThreeAttempts) {
+  std::atomic<std::int64_t> now{1'000'000};
+  options.clock = [&] { return now.load(); };
+  store = open_job_store(options);
   auto id = submit_one(*store);
   for (int attempt = 1; attempt <= 3; ++attempt) {
     auto j = store->claim("dead-process", 60000);
     ASSERT_TRUE(j);
     EXPECT_EQ(j->attempts, attempt);
+    now += 61000;
     EXPECT_EQ(store->recover_abandoned(3), 1);  // "restart"
     auto r = store->get(id);
     if (attempt < 3) {
@@ -385,10 +418,21 @@ TEST_F(JobStore, RecoveryRequeuesAbandonedJobsAndFailsThemAfterThreeAttempts) {
   EXPECT_FALSE(store->claim("w", 60000));
 }
 
+TEST_F(JobStore, StartUpRecoveryLeavesLiveLeasesToOtherProcessesOnASharedDatabase) {
+  auto id = submit_one(*store);
+  ASSERT_TRUE(store->claim("live-process", 60000));
+  EXPECT_EQ(store->recover_abandoned(3), store->shared() ? 0 : 1);
+  EXPECT_EQ(store->get(id)->status, store->shared() ? job_status::running : job_status::queued);
+}
+
 TEST_F(JobStore, RecoveryCancelsAJobWhoseCancelWasRequested) {
+  std::atomic<std::int64_t> now{1'000'000};
+  options.clock = [&] { return now.load(); };
+  store = open_job_store(options);
   auto id = submit_one(*store);
   ASSERT_TRUE(store->claim("dead", 60000));
   EXPECT_EQ(store->cancel(id), cancel_outcome::requested);
+  now += 61000;
   EXPECT_EQ(store->recover_abandoned(3), 1);
   EXPECT_EQ(store->get(id)->status, job_status::canceled);
 }
@@ -396,7 +440,7 @@ TEST_F(JobStore, RecoveryCancelsAJobWhoseCancelWasRequested) {
 TEST_F(JobStore, ExpiredLeasesAreRequeuedAndLiveOnesAreNot) {
   std::atomic<std::int64_t> now{1'000'000};
   options.clock = [&] { return now.load(); };
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   auto a = submit_one(*store);
   auto b = submit_one(*store);
   ASSERT_EQ(store->claim("stuck", 1000)->id, a);
@@ -526,7 +570,7 @@ TEST_F(JobStore, CancelAndRemoveFollowTheJobsState) {
 TEST_F(JobStore, InjectedBusyBeforeSubmitLeavesNothingBehind) {
   std::atomic<int> fail_next{SQLITE_BUSY};
   options.fault = [&](std::string_view op) { return op == "submit" ? fail_next.exchange(SQLITE_OK) : SQLITE_OK; };
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   try {
     store->submit(make_jobs(5), std::nullopt);
     FAIL() << "expected store_error";
@@ -542,7 +586,7 @@ TEST_F(JobStore, FailureAtCommitRollsTheWholeBatchBack) {
   options.fault = [&](std::string_view op) {
     return op == "commit:submit" ? fail_next.exchange(SQLITE_OK) : SQLITE_OK;
   };
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   EXPECT_THROW(store->submit(make_jobs(50), idempotency{"key", "h"}), store_error);
   EXPECT_EQ(query(options.path, "SELECT count(*) FROM jobs"), std::vector<std::string>{"0"});
   EXPECT_EQ(query(options.path, "SELECT count(*) FROM idempotency"), std::vector<std::string>{"0"});
@@ -555,7 +599,7 @@ TEST_F(JobStore, DiskFullAtCompletionKeepsTheJobRunningUntilARetrySucceeds) {
   options.fault = [&](std::string_view op) {
     return op == "commit:complete" ? fail_next.exchange(SQLITE_OK) : SQLITE_OK;
   };
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   auto id = submit_one(*store);
   ASSERT_TRUE(store->claim("w", 60000));
   fail_next = SQLITE_FULL;
@@ -572,8 +616,9 @@ TEST_F(JobStore, DiskFullAtCompletionKeepsTheJobRunningUntilARetrySucceeds) {
 }
 
 TEST_F(JobStore, RealBusyFromAnotherConnectionSurfacesAsBusyAndClears) {
+  SKIP_UNLESS_SQLITE();
   options.busy_timeout_ms = 100;
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   sqlite3* other = nullptr;
   ASSERT_EQ(sqlite3_open(options.path.c_str(), &other), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(other, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
@@ -593,9 +638,10 @@ TEST_F(JobStore, RealBusyFromAnotherConnectionSurfacesAsBusyAndClears) {
 }
 
 TEST_F(JobStore, RealDiskFullFailsCleanlyAndKeepsTheDatabaseIntact) {
+  SKIP_UNLESS_SQLITE();
   store.reset();
   options.max_page_count = 40;  // 40 pages of 4 KiB: a tiny "disk"
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   const std::string big = "{\"pad\":\"" + std::string(3000, 'x') + "\"}";
   int accepted = 0;
   bool full = false;
@@ -615,8 +661,186 @@ TEST_F(JobStore, RealDiskFullFailsCleanlyAndKeepsTheDatabaseIntact) {
   EXPECT_EQ(query(options.path, "PRAGMA integrity_check"), std::vector<std::string>{"ok"});
   // With room again, the same file takes new work.
   options.max_page_count.reset();
-  store = std::make_unique<job_store>(options);
+  store = open_job_store(options);
   EXPECT_GT(submit_one(*store, big), 0);
+}
+
+// ------------------------------------------------------------------ PostgreSQL
+
+#define SKIP_UNLESS_POSTGRES() \
+  if (!testing::engine_is_postgres()) GTEST_SKIP() << "PostgreSQL behaviour"
+
+TEST(JobStorePostgres, ManyStoresOpeningAtOnceMigrateOnce) {
+  SKIP_UNLESS_POSTGRES();
+  temp_dir dir;
+  store_options o;
+  o.path = dir.db();
+  // Eight sessions at once, as eight processes starting together would be:
+  // without the advisory lock, CREATE TABLE jobs would fail in all but one.
+  std::vector<std::thread> threads;
+  std::atomic<int> opened{0};
+  std::vector<std::string> errors(8);
+  for (int t = 0; t < 8; ++t)
+    threads.emplace_back([&, t] {
+      try {
+        auto s = open_job_store(o);
+        ++opened;
+      } catch (const std::exception& e) {
+        errors[t] = e.what();
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (auto& e : errors) EXPECT_EQ(e, "");
+  EXPECT_EQ(opened, 8);
+  EXPECT_EQ(query(o.path, "SELECT count(*) FROM shearfoil_schema"), std::vector<std::string>{"1"});
+  EXPECT_EQ(query(o.path, "SELECT max(version) FROM shearfoil_schema"), std::vector<std::string>{"1"});
+}
+
+TEST(JobStorePostgres, ANewerSchemaIsRefusedWithOneLine) {
+  SKIP_UNLESS_POSTGRES();
+  temp_dir dir;
+  store_options o;
+  o.path = dir.db();
+  open_job_store(o);
+  query(o.path, "INSERT INTO shearfoil_schema VALUES (7, 0, 'a newer shearfoil')");
+  try {
+    open_job_store(o);
+    FAIL() << "opened a database with a newer schema";
+  } catch (const store_error& e) {
+    EXPECT_EQ(e.what_kind(), store_error::kind::schema);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("has schema version 7, newer than this program's 1"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(JobStorePostgres, NotificationsReachAnotherStoreAtOnce) {
+  SKIP_UNLESS_POSTGRES();
+  temp_dir dir;
+  store_options o;
+  o.path = dir.db();
+  auto api = open_job_store(o);
+  auto worker = open_job_store(o);
+  std::mutex m;
+  std::condition_variable cv;
+  int work = 0;
+  std::vector<std::int64_t> canceled;
+  worker->subscribe({[&] {
+                       std::lock_guard l(m);
+                       ++work;
+                       cv.notify_all();
+                     },
+                     [&](std::int64_t id) {
+                       std::lock_guard l(m);
+                       canceled.push_back(id);
+                       cv.notify_all();
+                     },
+                     {}});
+  {  // the listener reports `work` once when it connects
+    std::unique_lock l(m);
+    ASSERT_TRUE(cv.wait_for(l, std::chrono::seconds(10), [&] { return work >= 1; }));
+  }
+  const int before = work;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto id = submit_one(*api);
+  {
+    std::unique_lock l(m);
+    ASSERT_TRUE(cv.wait_for(l, std::chrono::seconds(2), [&] { return work > before; }));
+  }
+  // Well under the workers' idle poll (250 ms) and the 0.5 s cancel budget.
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(250));
+  ASSERT_TRUE(worker->claim("w", 60000));
+  const auto t1 = std::chrono::steady_clock::now();
+  EXPECT_EQ(api->cancel(id), cancel_outcome::requested);
+  {
+    std::unique_lock l(m);
+    ASSERT_TRUE(cv.wait_for(l, std::chrono::seconds(2), [&] { return !canceled.empty(); }));
+    EXPECT_EQ(canceled, std::vector<std::int64_t>{id});
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t1, std::chrono::milliseconds(250));
+}
+
+TEST(JobStorePostgres, HeartbeatsOfOtherProcessesAreListedUntilTheyGoStale) {
+  SKIP_UNLESS_POSTGRES();
+  temp_dir dir;
+  store_options o;
+  o.path = dir.db();
+  std::atomic<std::int64_t> now{5'000'000};
+  o.clock = [&] { return now.load(); };
+  auto a = open_job_store(o);
+  auto b = open_job_store(o);
+  a->heartbeat({"host-a:1:x", "api", "host-a", 1, 0, 0, now, 0});
+  b->heartbeat({"host-b:2:y", "worker", "host-b", 2, 2, 1, now, 0});
+  auto seen = a->processes(15000);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[1].role, "worker");
+  EXPECT_EQ(seen[1].workers, 2);
+  EXPECT_EQ(seen[1].busy, 1);
+  EXPECT_EQ(seen[1].seen_ms, now.load());
+  now += 10000;
+  a->heartbeat({"host-a:1:x", "api", "host-a", 1, 0, 0, 5'000'000, 0});
+  now += 10000;  // b last seen 20 s ago
+  seen = b->processes(15000);
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_EQ(seen[0].id, "host-a:1:x");
+  a->remove_heartbeat("host-a:1:x");
+  EXPECT_TRUE(b->processes(15000).empty());
+}
+
+TEST(JobStorePostgres, AnUnreachableServerIsUnavailableWithBackOffAndTheStoreRecovers) {
+  SKIP_UNLESS_POSTGRES();
+  testing::own_cluster cluster;  // a cluster of its own: this test stops it
+  store_options o;
+  o.path = cluster.uri();
+  o.reconnect_min_ms = 200;
+  o.reconnect_max_ms = 400;
+  auto store = open_job_store(o);
+  auto id = submit_one(*store);
+  const std::string script = "bash " SHEARFOIL_SOURCE_DIR "/tests/support/pg_cluster.sh ";
+  const std::string dir = testing::shell_output("cat " + cluster.state() + "/dir");
+  ASSERT_EQ(std::system(("runuser -u postgres -- $(pg_config --bindir)/pg_ctl -D " + dir +
+                         "/data -m fast -w stop >/dev/null 2>&1 || $(pg_config --bindir)/pg_ctl -D " + dir +
+                         "/data -m fast -w stop >/dev/null")
+                            .c_str()),
+            0);
+  // The pooled connection is dead: the call fails as `unavailable` (the API
+  // answers 503 + Retry-After), and so does the reconnect attempt ...
+  for (int i = 0; i < 2; ++i) {
+    try {
+      store->get(id);
+      FAIL() << "a stopped server answered";
+    } catch (const store_error& e) {
+      EXPECT_TRUE(e.unavailable()) << e.what();
+      EXPECT_TRUE(e.busy());
+    }
+  }
+  // ... and within the back-off no connection is even tried: it fails at once.
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    store->get(id);
+    FAIL() << "a stopped server answered";
+  } catch (const store_error& e) {
+    EXPECT_NE(std::string(e.what()).find("next attempt in"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(50));
+  ASSERT_EQ(std::system((script + "restart " + cluster.state() + " >/dev/null 2>&1 || runuser -u postgres -- "
+                                  "$(pg_config --bindir)/pg_ctl -D " + dir + "/data -w start -l " + dir + "/log >/dev/null")
+                            .c_str()),
+            0);
+  // Nothing was lost and the same store works again once its back-off ends.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::optional<job_record> r;
+  while (!r && std::chrono::steady_clock::now() < give_up) {
+    try {
+      r = store->get(id);
+    } catch (const store_error& e) {
+      ASSERT_TRUE(e.unavailable()) << e.what();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, job_status::queued);
+  EXPECT_TRUE(store->claim("w", 1000));
 }
 
 }  // namespace

@@ -25,13 +25,17 @@
 
 #include "service/app.hpp"
 #include "service/logging.hpp"
+#include "test_database.hpp"
 
 namespace shearfoil::server::testing {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-// A fresh directory under the system temp dir, removed with its contents.
+// A fresh directory under the system temp dir, removed with its contents,
+// and the job database of the tests that use it: a SQLite file in it, or a
+// fresh PostgreSQL database when the suite runs on that engine
+// (test_database.hpp), dropped with it.
 class temp_dir {
  public:
   temp_dir() {
@@ -45,10 +49,21 @@ class temp_dir {
   }
   const fs::path& path() const { return path_; }
   std::string file(const std::string& name) const { return (path_ / name).string(); }
+  // What --db names: created on first use, the same on every call.
+  std::string db() const {
+    if (!engine_is_postgres()) return file("jobs.db");
+    if (!pg_) pg_ = std::make_unique<pg_database>();
+    return pg_->uri();
+  }
 
  private:
   fs::path path_;
+  mutable std::unique_ptr<pg_database> pg_;
 };
+
+// For tests of what only a SQLite file does (its lock, its bytes on disk).
+#define SKIP_UNLESS_SQLITE() \
+  if (::shearfoil::server::testing::engine_is_postgres()) GTEST_SKIP() << "SQLite file behaviour"
 
 // Quiet logs unless the developer asks for them with SPDLOG_LEVEL.
 inline void quiet_logs() {
@@ -100,7 +115,7 @@ class test_server {
     }
     config_.bind = "127.0.0.1";
     config_.port = 0;
-    config_.db_path = shared->file("jobs.db");
+    config_.db_path = shared->db();
     config_.grace_seconds = 5;
     config_.http_threads = 16;
     if (adjust) adjust(config_);
