@@ -25,7 +25,7 @@ WORKDIR /src
 # The dependency layer depends only on the setup script, so source edits do
 # not reinstall packages.
 COPY scripts/setup.sh scripts/setup.sh
-RUN SHEARFOIL_WITH_BROWSER=0 bash scripts/setup.sh \
+RUN SHEARFOIL_WITH_BROWSER=0 SHEARFOIL_WITH_PG_SERVER=0 bash scripts/setup.sh \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*.deb
 # Only what the executable is built from (tests, build trees and node_modules
 # stay out of the image).
@@ -46,7 +46,7 @@ FROM ${BASE} AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
-      libsqlite3-0 libspdlog1.10 libfmt9 libcpp-httplib0.11 libssl3 libbrotli1 zlib1g \
+      libsqlite3-0 libpq5 libspdlog1.10 libfmt9 libcpp-httplib0.11 libssl3 libbrotli1 zlib1g \
       libstdc++6 curl \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*.deb
 RUN groupadd --system --gid 10001 shearfoil \

@@ -9,7 +9,13 @@ cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake pkg-config git ca-certificates
       libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev sqlite3 libspdlog-dev
       libgtest-dev libgmock-dev libbenchmark-dev
+      libpq-dev
       python3 curl)
+# The PostgreSQL server runs the tests' throw-away clusters (the image needs
+# only the client library, libpq).
+if [[ "${SHEARFOIL_WITH_PG_SERVER:-1}" == 1 ]]; then
+  pkgs+=(postgresql-15)
+fi
 if [[ "${SHEARFOIL_WITH_BROWSER:-1}" == 1 ]]; then
   pkgs+=(chromium)
   # Node.js and npm usually come with the machine (often not as Debian's

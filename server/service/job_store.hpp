@@ -181,6 +181,7 @@ struct process_heartbeat {
 struct store_events {
   std::function<void()> work;                     // jobs may be queued
   std::function<void(std::int64_t id)> cancel;    // a cancel was requested for a running job
+  std::function<void(std::int64_t id)> finished;  // a job reached a terminal state
   std::function<void(bool connected)> connection; // the notification channel was lost / is back
 };
 
@@ -287,6 +288,8 @@ class job_store {
   // Starts delivering other processes' events (see store_events); a no-op for
   // an engine only one process uses. Call at most once, before the workers start.
   virtual void subscribe(store_events events) { (void)events; }
+  // Stops delivering them; when it returns no callback runs or will run.
+  virtual void unsubscribe() {}
 
   // Performs a small write transaction; throws when the database is not writable.
   virtual void probe_writable() = 0;

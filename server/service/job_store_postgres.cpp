@@ -17,7 +17,9 @@
 // well within the lease (30 s by default).
 //
 // Notifications: submit, requeue and release send NOTIFY shearfoil_work; a
-// cancel of a running job sends NOTIFY shearfoil_cancel with the job id. They
+// cancel of a running job sends NOTIFY shearfoil_cancel with the job id; a
+// job that ends (succeeded, failed, canceled) NOTIFY shearfoil_done with its
+// id, which wakes GET /v1/jobs/{id}?wait= on every API server. They
 // are delivered at commit. subscribe() starts a listener thread on a
 // connection of its own that turns them into store_events, reconnecting with
 // back-off (and reporting `work` after a reconnect, since notifications sent
@@ -268,6 +270,7 @@ class postgres_job_store final : public job_store {
   void remove_heartbeat(const std::string& id) override;
   std::vector<process_heartbeat> processes(std::int64_t max_age_ms) override;
   void subscribe(store_events events) override;
+  void unsubscribe() override;
   void probe_writable() override;
   const char* engine() const override { return "postgresql"; }
   bool shared() const override { return true; }
@@ -319,7 +322,9 @@ postgres_job_store::postgres_job_store(store_options options) : job_store(std::m
   migrate();
 }
 
-postgres_job_store::~postgres_job_store() {
+postgres_job_store::~postgres_job_store() { unsubscribe(); }
+
+void postgres_job_store::unsubscribe() {
   stopping_ = true;
   if (listener_.joinable()) listener_.join();
 }
@@ -579,6 +584,7 @@ bool finish_with_result(pg::connection& c, std::int64_t id, std::string_view own
       p);
   if (u.affected() != 1) return false;
   c.run("INSERT INTO results (job_id, result_json) VALUES ($1, $2)", pg::params().add(id).add(result_json));
+  c.run("SELECT pg_notify('shearfoil_done', $1)", pg::params().add(std::to_string(id)));
   return true;
 }
 }  // namespace
@@ -593,11 +599,12 @@ bool postgres_job_store::complete(std::int64_t id, std::string_view owner, const
 
 bool postgres_job_store::fail(std::int64_t id, std::string_view owner, const std::string& error) {
   auto r = single("fail",
-                  "UPDATE jobs SET status = 'failed', finished_ms = $3, updated_ms = $3, error = $4, "
+                  "WITH u AS (UPDATE jobs SET status = 'failed', finished_ms = $3, updated_ms = $3, error = $4, "
                   "lease_owner = NULL, lease_expires_ms = NULL "
-                  "WHERE id = $1 AND status = 'running' AND lease_owner = $2",
+                  "WHERE id = $1 AND status = 'running' AND lease_owner = $2 RETURNING id) "
+                  "SELECT pg_notify('shearfoil_done', id::text) FROM u",
                   pg::params().add(id).add(owner).add(now_ms()).add(error));
-  return r.affected() == 1;
+  return r.rows() == 1;
 }
 
 bool postgres_job_store::finish_canceled(std::int64_t id, std::string_view owner,
@@ -608,11 +615,12 @@ bool postgres_job_store::finish_canceled(std::int64_t id, std::string_view owner
       return finish_with_result(c, id, owner, now, "canceled", *partial_result, m, std::nullopt);
     });
   auto r = single("finish_canceled",
-                  "UPDATE jobs SET status = 'canceled', finished_ms = $3, updated_ms = $3, "
+                  "WITH u AS (UPDATE jobs SET status = 'canceled', finished_ms = $3, updated_ms = $3, "
                   "lease_owner = NULL, lease_expires_ms = NULL "
-                  "WHERE id = $1 AND status = 'running' AND lease_owner = $2",
+                  "WHERE id = $1 AND status = 'running' AND lease_owner = $2 RETURNING id) "
+                  "SELECT pg_notify('shearfoil_done', id::text) FROM u",
                   pg::params().add(id).add(owner).add(now));
-  return r.affected() == 1;
+  return r.rows() == 1;
 }
 
 bool postgres_job_store::release(std::int64_t id, std::string_view owner) {
@@ -653,6 +661,7 @@ cancel_outcome postgres_job_store::cancel(std::int64_t id) {
         c.run("UPDATE jobs SET status = 'canceled', cancel_requested = true, finished_ms = $2, updated_ms = $2 "
               "WHERE id = $1",
               pg::params().add(id).add(now));
+        c.run("SELECT pg_notify('shearfoil_done', $1)", pg::params().add(std::to_string(id)));
         return cancel_outcome::canceled;
       case job_status::running:
         c.run("UPDATE jobs SET cancel_requested = true, updated_ms = $2 WHERE id = $1", pg::params().add(id).add(now));
@@ -820,7 +829,7 @@ void postgres_job_store::listen_loop() {
     std::unique_ptr<pg::connection> c;
     try {
       c = std::make_unique<pg::connection>(options_.path);
-      c->exec("LISTEN shearfoil_work; LISTEN shearfoil_cancel");
+      c->exec("LISTEN shearfoil_work; LISTEN shearfoil_cancel; LISTEN shearfoil_done");
     } catch (const store_error&) {
       if (was_connected && events_.connection) events_.connection(false);
       was_connected = false;
@@ -842,11 +851,12 @@ void postgres_job_store::listen_loop() {
       if (PQstatus(raw) != CONNECTION_OK) break;
       while (PGnotify* n = PQnotifies(raw)) {
         std::string_view channel = n->relname;
-        if (channel == "shearfoil_cancel" && events_.cancel) {
+        auto& by_id = channel == "shearfoil_cancel" ? events_.cancel : events_.finished;
+        if ((channel == "shearfoil_cancel" || channel == "shearfoil_done") && by_id) {
           try {
-            events_.cancel(std::stoll(n->extra));
+            by_id(std::stoll(n->extra));
           } catch (const std::exception&) {
-            // A payload that is not a job id: nothing to cancel.
+            // A payload that is not a job id: nothing to act on.
           }
         } else if (channel == "shearfoil_work" && events_.work) {
           events_.work();

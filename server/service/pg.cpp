@@ -92,6 +92,9 @@ connection::connection(const std::string& uri) {
     conn_ = nullptr;
     throw store_error(store_error::kind::unavailable, "cannot connect to PostgreSQL: " + message);
   }
+  // libpq prints NOTICEs ("relation ... already exists, skipping") to stderr,
+  // where they would break the JSON log lines; they carry nothing we act on.
+  PQsetNoticeProcessor(conn_, [](void*, const char*) {}, nullptr);
 }
 
 connection::~connection() {

@@ -104,9 +104,10 @@ int service_app::start() {
   wo.checkpoint = true;
   workers_ = std::make_unique<worker_pool>(*store_, metrics_, wo);
   workers_->on_finished([this](std::int64_t id) { waiters_.notify(id); });
-  // Other processes' submissions and cancels (PostgreSQL LISTEN/NOTIFY): wake
-  // the workers, stop a running solve.
+  // Other processes' submissions, cancels and finished jobs (PostgreSQL
+  // LISTEN/NOTIFY): wake the workers, stop a running solve, answer ?wait=.
   store_->subscribe({[this] { workers_->notify(); }, [this](std::int64_t id) { workers_->request_cancel(id); },
+                     [this](std::int64_t id) { waiters_.notify(id); },
                      [](bool connected) {
                        log_event(connected ? spdlog::level::info : spdlog::level::warn,
                                  connected ? "job store notifications restored" : "job store notifications lost", {});
@@ -214,6 +215,7 @@ bool service_app::shutdown() {
       // SQLite checkpoints again when the last connection closes.
     }
   }
+  if (store_) store_->unsubscribe();  // its callbacks reach into the workers
   if (server_) {
     server_->stop();
     if (listener_.joinable()) listener_.join();

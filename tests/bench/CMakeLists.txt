@@ -6,3 +6,6 @@ target_link_libraries(solver_bench PRIVATE shearfoil_solver benchmark::benchmark
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/load/CMakeLists.txt" AND NOT SHEARFOIL_SOLVER_ONLY)
   add_subdirectory(load)
 endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/scaleout/CMakeLists.txt" AND NOT SHEARFOIL_SOLVER_ONLY)
+  add_subdirectory(scaleout)
+endif()

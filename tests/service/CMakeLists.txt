@@ -32,7 +32,14 @@ shearfoil_add_test(service_workers_test
   SOURCES workers_test.cpp
   LIBS shearfoil_service)
 
-foreach(t service_job_store_test service_units_test service_api_test service_sweep_api_test service_fuzz_test
+# Many serve and worker processes on one PostgreSQL (each test starts a
+# cluster of its own: it kills and restarts things, PostgreSQL included).
+shearfoil_add_test(service_scaleout_test
+  SOURCES scaleout_test.cpp
+  LIBS shearfoil_service)
+add_dependencies(service_scaleout_test shearfoil)
+
+foreach(t service_scaleout_test service_job_store_test service_units_test service_api_test service_sweep_api_test service_fuzz_test
           service_process_test service_workers_test)
   target_compile_definitions(${t} PRIVATE ${_service_test_defs})
 endforeach()

@@ -735,6 +735,7 @@ TEST(JobStorePostgres, NotificationsReachAnotherStoreAtOnce) {
                        canceled.push_back(id);
                        cv.notify_all();
                      },
+                     {},
                      {}});
   {  // the listener reports `work` once when it connects
     std::unique_lock l(m);
