@@ -23,7 +23,9 @@ info:
 
     Every error is `application/problem+json` (RFC 9457). With an API token configured
     (`--api-token`), POST and DELETE requests need `Authorization: Bearer <token>`.
-    While the server drains after SIGTERM, POST answers 503.
+    While the server drains after SIGTERM, POST answers 503. Any request that needs the
+    database answers 503 with Retry-After while the database is locked (SQLite) or cannot
+    be reached (PostgreSQL restarting, network); the server reconnects by itself.
   license:
     name: see the repository
 servers:
@@ -549,7 +551,7 @@ paths:
   /readyz:
     get:
       tags: [operations]
-      summary: The database is writable and the server is not draining
+      summary: The database is reachable and writable and the server is not draining
       operationId: readyz
       responses:
         '200':
@@ -569,7 +571,11 @@ paths:
         shearfoil_jobs{status}, shearfoil_queue_depth, shearfoil_workers_busy,
         shearfoil_jobs_finished_total{outcome}, shearfoil_solve_seconds (histogram),
         shearfoil_http_requests_total{route,method,code}, shearfoil_http_request_seconds
-        (histogram).
+        (histogram); the processes sharing the job store with a heartbeat in the last 15 s
+        (API servers and `shearfoil worker` processes on PostgreSQL; this process alone on
+        SQLite): shearfoil_processes{role} (role api, api+worker, worker),
+        shearfoil_process_heartbeat_age_seconds{process,role,host},
+        shearfoil_process_workers{process}, shearfoil_process_workers_busy{process}.
       operationId: metrics
       responses:
         '200':
@@ -838,7 +844,7 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     Unavailable:
-      description: Draining after SIGTERM, or the database is locked; see Retry-After.
+      description: Draining after SIGTERM, or the database is locked or unreachable; see Retry-After.
       headers:
         Retry-After:
           schema: {type: integer}

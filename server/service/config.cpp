@@ -177,7 +177,9 @@ config_result parse_config(int argc, const char* const* argv,
       return out;
     }
   } else if (cfg.workers == 0 && !postgres) {
-    out.warnings.push_back(where(3) + ": 0 on a SQLite file: no process will run the jobs");
+    out.error = where(3) + ": 0 needs a postgresql:// --db, where shearfoil worker processes run the jobs "
+                "(a SQLite file is served by one process)";
+    return out;
   }
 
   out.config = cfg;

@@ -287,6 +287,8 @@ class postgres_job_store final : public job_store {
   // One statement in its own transaction, with the same fault hooks.
   pg::result single(std::string_view operation, const char* sql, const pg::params& p);
   int recover(int max_attempts, bool expired_only, const char* why);
+  bool finish_with_result(std::string_view operation, std::int64_t id, std::string_view owner, const char* status,
+                          const std::string& result_json, const result_summary& m, std::optional<double> solve_ms);
   void migrate();
   void listen_loop();
 
@@ -556,15 +558,17 @@ bool postgres_job_store::record_sweep_progress(std::int64_t id, std::string_view
   return r.affected() == 1;
 }
 
-namespace {
-// Finishes a job under its lease with its result row, in the caller's
-// transaction (see the SQLite engine's twin). False when `owner` does not
-// hold the lease.
-bool finish_with_result(pg::connection& c, std::int64_t id, std::string_view owner, std::int64_t now,
-                        const char* status, const std::string& result_json, const result_summary& m,
-                        std::optional<double> solve_ms) {
+// Finishes a job under its lease with its result row, and tells the API
+// servers, in one statement (one round trip, one implicit transaction): the
+// status (succeeded, or canceled for a sweep that keeps its rows), the summary
+// columns (coefficients NULL for a sweep, rows NULL for a single case). The
+// result row is inserted only when the guarded UPDATE matched. False when
+// `owner` does not hold the lease.
+bool postgres_job_store::finish_with_result(std::string_view operation, std::int64_t id, std::string_view owner,
+                                            const char* status, const std::string& result_json,
+                                            const result_summary& m, std::optional<double> solve_ms) {
   pg::params p;
-  p.add(id).add(owner).add(now);
+  p.add(id).add(owner).add(now_ms());
   if (m.sweep) {
     p.add_null().add_null().add_null().add_null();
   } else {
@@ -576,25 +580,21 @@ bool finish_with_result(pg::connection& c, std::int64_t id, std::string_view own
   p.add(solve_ms).add(status);
   if (m.sweep) p.add(m.rows).add(m.failed_rows);
   else p.add_null().add_null();
-  auto u = c.run(
-      "UPDATE jobs SET status = $11, finished_ms = $3, updated_ms = $3, "
-      "lease_owner = NULL, lease_expires_ms = NULL, cl = $4, cd = $5, cm_le = $6, cm_c4 = $7, "
-      "converged = $8, iterations = $9, solve_ms = $10, error = NULL, rows = $12, failed_rows = $13 "
-      "WHERE id = $1 AND status = 'running' AND lease_owner = $2",
-      p);
-  if (u.affected() != 1) return false;
-  c.run("INSERT INTO results (job_id, result_json) VALUES ($1, $2)", pg::params().add(id).add(result_json));
-  c.run("SELECT pg_notify('shearfoil_done', $1)", pg::params().add(std::to_string(id)));
-  return true;
+  p.add(result_json);
+  auto r = single(operation,
+                  "WITH u AS (UPDATE jobs SET status = $11, finished_ms = $3, updated_ms = $3, "
+                  "  lease_owner = NULL, lease_expires_ms = NULL, cl = $4, cd = $5, cm_le = $6, cm_c4 = $7, "
+                  "  converged = $8, iterations = $9, solve_ms = $10, error = NULL, rows = $12, failed_rows = $13 "
+                  "  WHERE id = $1 AND status = 'running' AND lease_owner = $2 RETURNING id), "
+                  "r AS (INSERT INTO results (job_id, result_json) SELECT id, $14 FROM u RETURNING job_id) "
+                  "SELECT pg_notify('shearfoil_done', job_id::text) FROM r",
+                  p);
+  return r.rows() == 1;
 }
-}  // namespace
 
 bool postgres_job_store::complete(std::int64_t id, std::string_view owner, const std::string& result_json,
                                   const result_summary& m, double solve_ms) {
-  const auto now = now_ms();
-  return transaction("complete", [&](pg::connection& c) {
-    return finish_with_result(c, id, owner, now, "succeeded", result_json, m, solve_ms);
-  });
+  return finish_with_result("complete", id, owner, "succeeded", result_json, m, solve_ms);
 }
 
 bool postgres_job_store::fail(std::int64_t id, std::string_view owner, const std::string& error) {
@@ -610,10 +610,7 @@ bool postgres_job_store::fail(std::int64_t id, std::string_view owner, const std
 bool postgres_job_store::finish_canceled(std::int64_t id, std::string_view owner,
                                          const std::optional<std::string>& partial_result, const result_summary& m) {
   const auto now = now_ms();
-  if (partial_result)
-    return transaction("finish_canceled", [&](pg::connection& c) {
-      return finish_with_result(c, id, owner, now, "canceled", *partial_result, m, std::nullopt);
-    });
+  if (partial_result) return finish_with_result("finish_canceled", id, owner, "canceled", *partial_result, m, std::nullopt);
   auto r = single("finish_canceled",
                   "WITH u AS (UPDATE jobs SET status = 'canceled', finished_ms = $3, updated_ms = $3, "
                   "lease_owner = NULL, lease_expires_ms = NULL "

@@ -76,6 +76,32 @@ std::string metrics::render(const std::map<job_status, std::int64_t>& counts) co
   out += "shearfoil_queue_depth " + std::to_string(queued) + "\n";
   out += "# HELP shearfoil_workers_busy Workers running a solve now.\n# TYPE shearfoil_workers_busy gauge\n";
   out += "shearfoil_workers_busy " + std::to_string(workers_busy_.load()) + "\n";
+  if (processes_) {
+    try {
+      const auto list = processes_->processes(process_stale_ms);
+      const auto now = processes_->now_ms();
+      std::map<std::string, int> by_role = {{"api", 0}, {"api+worker", 0}, {"worker", 0}};
+      for (auto& p : list) ++by_role[p.role];
+      out += "# HELP shearfoil_processes Processes using the job store, heartbeat seen in the last 15 s.\n"
+             "# TYPE shearfoil_processes gauge\n";
+      for (auto& [role, n] : by_role) out += "shearfoil_processes{role=\"" + label(role) + "\"} " + std::to_string(n) + "\n";
+      out += "# HELP shearfoil_process_heartbeat_age_seconds Time since each live process's last heartbeat.\n"
+             "# TYPE shearfoil_process_heartbeat_age_seconds gauge\n";
+      for (auto& p : list)
+        out += "shearfoil_process_heartbeat_age_seconds{process=\"" + label(p.id) + "\",role=\"" + label(p.role) +
+               "\",host=\"" + label(p.host) + "\"} " + number(static_cast<double>(now - p.seen_ms) / 1000.0) + "\n";
+      out += "# HELP shearfoil_process_workers Solver threads of each live process.\n"
+             "# TYPE shearfoil_process_workers gauge\n";
+      for (auto& p : list)
+        out += "shearfoil_process_workers{process=\"" + label(p.id) + "\"} " + std::to_string(p.workers) + "\n";
+      out += "# HELP shearfoil_process_workers_busy Solver threads of each live process running a job.\n"
+             "# TYPE shearfoil_process_workers_busy gauge\n";
+      for (auto& p : list)
+        out += "shearfoil_process_workers_busy{process=\"" + label(p.id) + "\"} " + std::to_string(p.busy) + "\n";
+    } catch (const std::exception&) {
+      // The database is away: the process lines are simply absent.
+    }
+  }
   {
     std::lock_guard lock(mutex_);
     out += "# HELP shearfoil_jobs_finished_total Jobs finished by this process, by outcome.\n"

@@ -7,6 +7,10 @@
 //   shearfoil_http_requests_total{route,method,code}
 //   shearfoil_http_request_seconds           histogram of request handling time
 //   shearfoil_workers_busy                   gauge
+//   shearfoil_processes{role}                gauge, processes with a heartbeat in the
+//                                            last 15 s (api, api+worker, worker)
+//   shearfoil_process_heartbeat_age_seconds{process,role,host}  gauge, per process
+//   shearfoil_process_workers{process}, shearfoil_process_workers_busy{process}
 #pragma once
 
 #include <array>
@@ -42,6 +46,10 @@ class metrics {
   void set_workers_busy(int n) { workers_busy_ = n; }
   void add_workers_busy(int delta) { workers_busy_ += delta; }
 
+  // The store whose heartbeat rows render() lists (none: no process lines).
+  void watch_processes(job_store* store) { processes_ = store; }
+  static constexpr std::int64_t process_stale_ms = 15000;
+
   std::string render(const std::map<job_status, std::int64_t>& counts) const;
 
  private:
@@ -50,6 +58,7 @@ class metrics {
   std::map<std::string, std::uint64_t> finished_;
   histogram http_seconds_, solve_seconds_;
   std::atomic<int> workers_busy_{0};
+  job_store* processes_ = nullptr;
 };
 
 }  // namespace shearfoil::server

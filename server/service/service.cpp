@@ -93,6 +93,7 @@ int service_app::start() {
     log_event(spdlog::level::warn, "requeued jobs left running by a previous process",
               {{"jobs", n}, {"db", redact_location(config_.db_path)}});
   identity_ = process_identity();
+  metrics_.watch_processes(store_.get());
 
   worker_options wo;
   wo.count = std::min(config_.workers, max_workers);

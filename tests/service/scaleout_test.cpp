@@ -339,6 +339,19 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
   auto api = start_api(uri, dir, "api");
   auto w = start_worker(uri, dir, "worker", {"--workers", "1"});
   auto c = api->client();
+  // The worker has no port: its heartbeat row shows in the API's /metrics.
+  std::string metrics;
+  for (auto give_up = steady::now() + std::chrono::seconds(10); steady::now() < give_up;) {
+    auto m = c.Get("/metrics");
+    if (m && m->status == 200) metrics = m->body;
+    if (metrics.find("shearfoil_processes{role=\"worker\"} 1") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_NE(metrics.find("shearfoil_processes{role=\"worker\"} 1"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("shearfoil_processes{role=\"api\"} 1"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("shearfoil_process_workers{process="), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("shearfoil_process_heartbeat_age_seconds{process="), std::string::npos) << metrics;
+
   json slow = gaussian_case(81);  // many short iterations: seconds in all
   slow["iteration"] = {{"max", 1000}, {"tolerance", 1e-15}};
   for (int round = 0; round < 3; ++round) {

@@ -71,6 +71,52 @@ TEST(Config, BadValuesNameTheFlag) {
   EXPECT_TRUE(parse({"--help"}).help);
 }
 
+TEST(Config, PostgresUriPoolLeaseAndApiOnlyServers) {
+  auto r = parse({"--db", "postgresql://u@db:5432/jobs", "--workers", "0", "--db-pool", "16", "--lease", "5"});
+  ASSERT_TRUE(r.config) << r.error;
+  EXPECT_EQ(r.config->workers, 0);
+  EXPECT_EQ(r.config->db_pool, 16);
+  EXPECT_DOUBLE_EQ(r.config->lease_seconds, 5.0);
+  EXPECT_TRUE(r.config->http);
+  for (auto args : std::vector<std::vector<const char*>>{{"--db-pool", "0"}, {"--lease", "0"}, {"--lease", "x"}}) {
+    auto bad = parse(args);
+    EXPECT_FALSE(bad.config) << args[0];
+    EXPECT_NE(bad.error.find(args[0]), std::string::npos) << bad.error;
+  }
+}
+
+TEST(Config, WorkerTakesAPostgresUriAndNoHttpFlags) {
+  auto worker = [](std::vector<const char*> args, std::map<std::string, std::string> env = {}) {
+    return parse_config(static_cast<int>(args.size()), args.data(),
+                        [env](const char* name) -> const char* {
+                          auto it = env.find(name);
+                          return it == env.end() ? nullptr : it->second.c_str();
+                        },
+                        true);
+  };
+  auto r = worker({"--workers", "1"}, {{"SHEARFOIL_DB", "postgres://u@h/d"}, {"SHEARFOIL_PORT", "1"}});
+  ASSERT_TRUE(r.config) << r.error;
+  EXPECT_FALSE(r.config->http);
+  EXPECT_EQ(r.config->workers, 1);
+  EXPECT_EQ(r.config->db_path, "postgres://u@h/d");
+  auto file = worker({"--db", "jobs.db"});
+  EXPECT_FALSE(file.config);
+  EXPECT_NE(file.error.find("postgresql://"), std::string::npos) << file.error;
+  auto port = worker({"--db", "postgresql://u@h/d", "--port", "80"});
+  EXPECT_FALSE(port.config);
+  EXPECT_NE(port.error.find("--port"), std::string::npos) << port.error;
+  EXPECT_FALSE(worker({"--db", "postgresql://u@h/d", "--workers", "0"}).config);
+}
+
+TEST(Config, PasswordsAreRedactedFromLocations) {
+  EXPECT_EQ(redact_location("postgresql://u:secret@h:5432/d"), "postgresql://u:***@h:5432/d");
+  EXPECT_EQ(redact_location("postgresql://u@h/d?password=secret&sslmode=require"),
+            "postgresql://u@h/d?password=***&sslmode=require");
+  EXPECT_EQ(redact_location("./shearfoil.db"), "./shearfoil.db");
+  EXPECT_TRUE(is_postgres_location("postgres://h/d"));
+  EXPECT_FALSE(is_postgres_location("postgresql.db"));
+}
+
 cp_distribution sample_cp() {
   // A cambered section's shape: suction peak near the upper leading edge.
   cp_distribution cp;

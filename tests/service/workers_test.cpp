@@ -47,9 +47,9 @@ struct fixture {
   explicit fixture(std::function<void(worker_options&)> adjust = {}, std::function<int(std::string_view)> fault = {}) {
     quiet_logs();
     store_options so;
-    so.path = dir.file("jobs.db");
+    so.path = dir.db();
     so.fault = std::move(fault);
-    store = std::make_unique<job_store>(so);
+    store = open_job_store(so);
     worker_options wo;
     wo.count = 1;
     wo.owner_prefix = "test";

@@ -105,13 +105,21 @@ double coordination(const std::string& location, int processes, int jobs) {
       const std::string owner = "bench/" + std::to_string(p);
       int done = 0;
       for (;;) {
+        std::optional<shearfoil::server::claimed_job> j;
         try {
-          auto j = s->claim(owner, 60000);
-          if (!j) break;
-          s->complete(j->id, owner, "{}", {}, 0.0);
-          ++done;
+          j = s->claim(owner, 60000);
         } catch (const std::exception& e) {
-          std::fprintf(stderr, "process %d: %s\n", p, e.what());  // SQLite busy: try again
+          continue;  // SQLite busy: try again
+        }
+        if (!j) break;
+        for (int attempt = 0; attempt < 100; ++attempt) {
+          try {
+            s->complete(j->id, owner, "{}", {}, 0.0);
+            ++done;
+            break;
+          } catch (const std::exception& e) {
+            // SQLite busy past its timeout: try again
+          }
         }
       }
       _exit(done > 0 ? 0 : 1);
@@ -170,7 +178,8 @@ int port_of(const std::string& log) {
 double end_to_end(const std::string& location, int worker_processes, int jobs, const fs::path& dir) {
   const bool sqlite = !shearfoil::server::is_postgres_location(location);
   std::vector<pid_t> kids;
-  const std::string api_log = (dir / "api.log").string();
+  static int run = 0;  // a log of its own per run: an old one would name an old port
+  const std::string api_log = (dir / ("api" + std::to_string(run++) + ".log")).string();
   // serve logs "listening" at info; read the port from an info-level log.
   std::vector<std::string> args = {"serve", "--port", "0", "--db", location, "--workers", sqlite ? "2" : "0"};
   pid_t api = fork();
@@ -188,7 +197,8 @@ double end_to_end(const std::string& location, int worker_processes, int jobs, c
   kids.push_back(api);
   const int port = port_of(api_log);
   for (int w = 0; w < worker_processes && !sqlite; ++w)
-    kids.push_back(spawn({"worker", "--db", location, "--workers", "1"}, (dir / ("w" + std::to_string(w) + ".log")).string()));
+    kids.push_back(spawn({"worker", "--db", location, "--workers", "1"},
+                         (dir / ("w" + std::to_string(run) + "_" + std::to_string(w) + ".log")).string()));
   std::this_thread::sleep_for(std::chrono::seconds(1));  // workers connected and listening
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(60);
