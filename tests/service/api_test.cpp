@@ -1,6 +1,6 @@
 // The HTTP API against the real service (store, workers, HTTP server) bound
 // to 127.0.0.1 on an ephemeral port, with its database in a temp dir: every
-// route of issue 3, success and error paths.
+// job, result and operations route, success and error paths.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -607,6 +607,7 @@ TEST(Api, LongPollReturnsWhenTheJobFinishes) {
 }
 
 TEST(Api, DatabaseLockedAnswers503WithRetryAfter) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   test_server s([](service_config& c) { c.workers = 0; c.busy_timeout_ms = 100; }, &dir);
   auto c = s.client();
@@ -625,6 +626,7 @@ TEST(Api, DatabaseLockedAnswers503WithRetryAfter) {
 }
 
 TEST(Api, TheWalIsCheckpointedInTheBackground) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   test_server s([](service_config& c) { c.workers = 2; }, &dir);
   auto c = s.client();
@@ -646,6 +648,7 @@ TEST(Api, TheWalIsCheckpointedInTheBackground) {
 }
 
 TEST(Api, OneServerPerDatabaseFile) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   test_server first([](service_config& c) { c.workers = 0; }, &dir);
   service_config cfg = first.config();
