@@ -6,6 +6,7 @@ find_package(SQLite3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)  # the PostgreSQL job store engine
 
 set(SHEARFOIL_VALIJSON_DIR "${PROJECT_SOURCE_DIR}/.deps/valijson/usr/include"
     CACHE PATH "Directory holding valijson/ headers (scripts/setup.sh extracts them)")
@@ -56,8 +57,11 @@ add_library(shearfoil_service STATIC
   service/cp_output.cpp
   service/http_api.cpp
   service/job_store.cpp
+  service/job_store_postgres.cpp
+  service/job_store_sqlite.cpp
   service/logging.cpp
   service/metrics.cpp
+  service/pg.cpp
   service/problem.cpp
   service/service.cpp
   service/stored_wind_fields.cpp
@@ -65,7 +69,7 @@ add_library(shearfoil_service STATIC
   service/workers.cpp)
 target_include_directories(shearfoil_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(shearfoil_service PUBLIC shearfoil_contract SQLite::SQLite3
-                      spdlog::spdlog PkgConfig::HTTPLIB Threads::Threads)
+                      spdlog::spdlog PkgConfig::HTTPLIB PkgConfig::LIBPQ Threads::Threads)
 
 # The executable: main.cpp dispatches to one file per subcommand (cli/).
 add_executable(shearfoil

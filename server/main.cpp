@@ -32,6 +32,8 @@ constexpr const char* usage_text =
     "                               microburst (see 'shearfoil windfield --help')\n"
     "  schema case|result           print the JSON Schema of a case or of a result\n"
     "  serve [options]              run the HTTP service (see 'shearfoil serve --help')\n"
+    "  worker --db URI [options]    run solver threads on a PostgreSQL job store shared with\n"
+    "                               serve processes (see 'shearfoil worker --help')\n"
     "  --version                    print the version\n"
     "  --help                       print this help\n"
     "\n"
@@ -63,6 +65,8 @@ int main(int argc, char** argv) {
     if (command == "windfield") return cli::wind_field_command(args);
     // The service takes the arguments that follow the word "serve".
     if (command == "serve") return shearfoil::server::run_service(argc - 2, argv + 2);
+    // Solver threads on a shared PostgreSQL job store, no HTTP side.
+    if (command == "worker") return shearfoil::server::run_service(argc - 2, argv + 2, true);
   } catch (const std::exception& e) {
     error_line(std::string("internal error: ") + e.what());
     return 1;

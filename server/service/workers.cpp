@@ -307,6 +307,7 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
                                 .time_since_epoch())
                             .count()
                       : 0;
+  s.lost = false;
   {
     std::lock_guard lock(mutex_);
     s.job = job.id;
@@ -418,6 +419,10 @@ void worker_pool::finish_failed(const job_run& run, const std::string& reason) {
 void worker_pool::finish_canceled(const job_run& run, const std::optional<std::string>& partial,
                                   const result_summary& summary) {
   const double seconds = seconds_since(run.started);
+  if (run.s.lost) {
+    log_event(spdlog::level::warn, "job's lease was lost; stopped without writing a result", {{"job", run.job.id}});
+    return;
+  }
   if (run.s.interrupted) {
     persist("release", [&] { return store_.release(run.job.id, run.s.owner, options_.max_attempts); });
     log_event(spdlog::level::info, "job interrupted by shutdown; requeued unless out of attempts",
@@ -486,7 +491,13 @@ void worker_pool::supervise() {
       if (id == 0) continue;
       try {
         if (!s->cancel && store_.cancel_requested(id)) s->cancel = true;
-        if (renew) store_.renew_lease(id, s->owner, options_.lease_ms);
+        if (renew && !store_.renew_lease(id, s->owner, options_.lease_ms) && s->job.load() == id) {
+          // Expired and taken over (this process was stopped or cut off
+          // longer than the lease): stop solving; nothing will be written.
+          log_event(spdlog::level::warn, "lease lost; stopping the job", {{"job", id}, {"worker", s->owner}});
+          s->lost = true;
+          s->cancel = true;
+        }
       } catch (const std::exception& e) {
         log_event(spdlog::level::warn, "lease upkeep failed", {{"job", id}, {"error", e.what()}});
       }

@@ -675,6 +675,7 @@ TEST(Sweeps, TheShippedSampleFieldUploadsAsCsvOrJsonAndFliesLikeTheInlineExample
 // ------------------------------------------------------------------ upgrade
 
 TEST(Sweeps, ADatabaseOfSchemaVersionOneIsUpgradedInPlace) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   const std::string path = dir.file("jobs.db");
   {
