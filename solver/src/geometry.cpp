@@ -78,8 +78,19 @@ airfoil_nodes make_naca4(const naca4& n, int lower, int upper) {
   if (n.camber < 0.0 || n.camber > 0.2) throw std::invalid_argument("airfoil.camber: must be in [0, 0.2]");
   if (n.camber > 0.0 && !(n.camber_position > 0.0 && n.camber_position < 1.0))
     throw std::invalid_argument("airfoil.camber_position: must be in (0, 1) when camber > 0");
+  // standard_closed: the published thickness minus the linear ramp x * y_t(1),
+  // which closes the section at x = 1 into a sharp trailing edge. The ramp adds
+  // no curvature, so the surface stays as smooth as the published one up to the
+  // trailing edge, and it moves the surface by at most y_t(1) = 0.0021 t/0.2
+  // (0.126 % chord for t = 0.12, at x = 1, less in proportion to x upstream).
+  // The seed instead moves only the last point onto (1, 0): a notch whose depth
+  // is fixed while the last panel shrinks as the panels are refined, so the
+  // trailing-edge Cp oscillated and grew with N (upper Cp 0.16, -0.10, 0.60 on
+  // the last three panels at N = 100; -0.37, -1.72, 0.89 at N = 400).
+  const double te_half_thickness =
+      n.trailing_edge == naca_trailing_edge::standard_closed ? naca4_thickness(n, 1.0) : 0.0;
   auto surface_point = [&](double x, bool up) {
-    const double yt = naca4_thickness(n, x), yc = naca4_camber(n, x);
+    const double yt = naca4_thickness(n, x) - te_half_thickness * x, yc = naca4_camber(n, x);
     const double d = std::atan(naca4_camber_slope(n, x));
     return up ? vec2{x - yt * std::sin(d), yc + yt * std::cos(d)} : vec2{x + yt * std::sin(d), yc - yt * std::cos(d)};
   };
@@ -95,7 +106,7 @@ airfoil_nodes make_naca4(const naca4& n, int lower, int upper) {
     const double x = cosine_fraction(k, upper);
     a.nodes.push_back(surface_point(x, true));
   }
-  // The seed closes the trailing edge at (1, 0) (SHAPE: XU = XL = 1, YU = YL = 0).
+  // Both ends are (1, 0) already; set them exactly (SHAPE: XU = XL = 1, YU = YL = 0).
   a.nodes.front() = {1.0, 0.0};
   a.nodes.back() = {1.0, 0.0};
   a.nodes[lower] = {0.0, 0.0};
@@ -113,9 +124,31 @@ airfoil_nodes make_joukowski(const joukowski& j, int lower, int upper) {
   // as in JOUKAR; on the circle this is the cosine spacing of eq. 4.5 (and it
   // gave smaller Cp errors than cosine spacing in x, checked against the exact
   // solution).
+  //
+  // A cambered section splits the circle unequally (upper span theta_le -
+  // theta_te != pi), so equal steps differ between the surfaces and the two
+  // trailing-edge panels, which lie almost on top of each other at the cusp,
+  // differ in length (by 24 % for the seed's cambered section). Their control
+  // points then sit at different distances from the edge, each a small fraction
+  // of a panel length off the other panel, and the Kutta pair's speed came out
+  // 5 % low (Cp 0.30
+  // against 0.20 exact at 400 panels, a jump that does not shrink). So the step
+  // in circle angle per panel is made equal on both surfaces at the trailing
+  // edge, h, and grows linearly in panel index towards the leading edge on the
+  // surface with the larger span: angle from the edge = span (A u + (1 - A) u^2),
+  // u = panel index / panels from the edge, A = h panels / span <= 1. For a
+  // symmetric section and equal panel counts this is the equal-step spacing.
+  const double span_low = m.theta_te + 2.0 * pi - m.theta_le, span_up = m.theta_le - m.theta_te;
+  const double h = std::min(span_low / lower, span_up / upper);
+  auto from_edge = [](double span, double step, int panels, double u) {
+    const double lin = step * panels / span;
+    return span * (lin * u + (1.0 - lin) * u * u);
+  };
   const double t_low = m.theta_te + 2.0 * pi;
-  for (int k = 0; k <= lower; ++k) a.nodes.push_back(m.point(t_low + (m.theta_le - t_low) * k / lower));
-  for (int k = 1; k <= upper; ++k) a.nodes.push_back(m.point(m.theta_le + (m.theta_te - m.theta_le) * k / upper));
+  for (int k = 0; k <= lower; ++k)
+    a.nodes.push_back(m.point(t_low - from_edge(span_low, h, lower, static_cast<double>(k) / lower)));
+  for (int k = 1; k <= upper; ++k)
+    a.nodes.push_back(m.point(m.theta_te + from_edge(span_up, h, upper, static_cast<double>(upper - k) / upper)));
   a.nodes.front() = {1.0, 0.0};
   a.nodes.back() = {1.0, 0.0};
   a.zero_lift_angle = m.theta_te;  // = -beta

@@ -1,6 +1,6 @@
 # Solver tests: one executable per stage plus the validation suites against
 # exact solutions and the dissertation's published numbers.
-foreach(t geometry influence rotational exact_solutions seed_results properties)
+foreach(t geometry influence rotational exact_solutions seed_results properties cp_smoothness)
   shearfoil_add_test(solver_${t}_test
     SOURCES test_${t}.cpp
     LIBS shearfoil_solver shearfoil_test_support)

@@ -24,8 +24,11 @@ struct vec2 {
 
 // Which quartic coefficient the NACA 4-digit thickness uses.
 //  - standard_closed: the published -0.1015 (open trailing edge, thickness
-//    0.0021 t/0.2 at x = 1) with the trailing-edge point closed onto the mean
-//    line, as program AIRFOIL does. The default, so seed cases reproduce.
+//    0.0021 t/0.2 at x = 1), closed into a sharp trailing edge by subtracting
+//    the linear ramp x * y_t(1) from the half thickness (no added curvature; the
+//    surface moves by at most 0.126 % chord for t = 0.12). Program AIRFOIL
+//    instead moves only the last point onto the mean line, a notch that made
+//    the trailing-edge Cp oscillate more as the panels were refined. Default.
 //  - closed_form: -0.1036, which closes the section exactly at x = 1.
 enum class naca_trailing_edge { standard_closed, closed_form };
 
