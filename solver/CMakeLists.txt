@@ -11,6 +11,7 @@ add_library(shearfoil_solver STATIC
   src/solve.cpp
   src/wind_field.cpp
   src/flight.cpp
+  src/boundary_layer.cpp
 )
 target_include_directories(shearfoil_solver PUBLIC include)
 target_link_libraries(shearfoil_solver PUBLIC Eigen3::Eigen)

@@ -68,6 +68,12 @@ Eigen::VectorXd panel_system::solve_sources(const std::vector<vec2>& v0) const {
   return source_lu_.solve(r);
 }
 
+Eigen::VectorXd panel_system::solve_transpiration_sources(const Eigen::VectorXd& vn) const {
+  Eigen::VectorXd r = vn;
+  if (cusped_) r[g_.size() - 1] = 0.0;
+  return source_lu_.solve(r);
+}
+
 Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
                                              const std::vector<vec2>& extra) const {
   const int n = g_.size();

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "shearfoil/solver/boundary_layer.hpp"
 #include "shearfoil/solver/forces.hpp"
 #include "shearfoil/solver/geometry.hpp"
 #include "shearfoil/solver/influence.hpp"
@@ -224,6 +225,13 @@ std::string validate(const solve_case& c) {
   if (!(c.iterate.relaxation > 0.0 && c.iterate.relaxation <= 1.0)) return "iteration.relaxation: must satisfy 0 < w <= 1";
   if (!c.cp_reference.stagnation_streamline && !(std::isfinite(c.cp_reference.speed) && c.cp_reference.speed > 0.0))
     return "reference.speed: must be > 0";
+  if (c.viscous) {
+    const viscous_options& v = *c.viscous;
+    if (!(std::isfinite(v.reynolds) && v.reynolds > 0.0)) return "viscous.reynolds: must be > 0";
+    if (!(v.ncrit >= 1.0 && v.ncrit <= 15.0)) return "viscous.ncrit: must be between 1 and 15";
+    if (v.xtr_upper && !(*v.xtr_upper >= 0.0 && *v.xtr_upper <= 1.0)) return "viscous.xtr_upper: must be between 0 and 1";
+    if (v.xtr_lower && !(*v.xtr_lower >= 0.0 && *v.xtr_lower <= 1.0)) return "viscous.xtr_lower: must be between 0 and 1";
+  }
   return {};
 }
 
@@ -556,7 +564,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   }
 
   if (!extra.empty() && static_cast<int>(extra.size()) != n) extra.clear();
-  const Eigen::VectorXd vs = sys->surface_speed(v0, sigma, gamma, extra);
+  Eigen::VectorXd vs = sys->surface_speed(v0, sigma, gamma, extra);
 
   // U(y_inf): far-upstream speed on the stagnation streamline.
   const upstream_point up =
@@ -566,6 +574,9 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   r.x_upstream = up.x;
   r.reference_is_stagnation = c.cp_reference.stagnation_streamline;
   r.reference_speed = c.cp_reference.stagnation_streamline ? up.speed : c.cp_reference.speed;
+
+  // Boundary layers (and with displacement coupling the coupled surface speed).
+  if (c.viscous) r.viscous = solve_viscous(*sys, v0, extra, r.reference_speed, alpha, *c.viscous, vs);
 
   const double head2 = up.speed * up.speed, ref2 = r.reference_speed * r.reference_speed;
   Eigen::VectorXd cp(n);

@@ -12,3 +12,4 @@ target_compile_definitions(solver_seed_results_test PRIVATE
 shearfoil_add_test(solver_wind_field_test SOURCES test_wind_field.cpp LIBS shearfoil_solver)
 shearfoil_add_test(solver_flight_test SOURCES test_flight.cpp LIBS shearfoil_solver)
 shearfoil_add_test(solver_station_rotational_test SOURCES test_station_rotational.cpp LIBS shearfoil_solver)
+shearfoil_add_test(solver_boundary_layer_test SOURCES test_boundary_layer.cpp LIBS shearfoil_solver)

@@ -13,6 +13,8 @@
 #include <variant>
 #include <vector>
 
+#include "shearfoil/solver/boundary_layer_types.hpp"
+
 namespace shearfoil::solver {
 
 struct vec2 {
@@ -132,6 +134,7 @@ struct solve_case {
   iteration iterate{};
   reference cp_reference{};
   bool want_field = false;  // return the grid fields of the rotational iteration
+  std::optional<viscous_options> viscous;  // boundary layers and drag; empty: inviscid
 };
 
 // ---------------------------------------------------------------- result
@@ -188,6 +191,10 @@ struct solve_result {
 
   surface_cp upper, lower;
   std::optional<grid_field> field;
+  // Boundary layers, viscous drag, transition and separation (when the case
+  // asks for them). With displacement coupling, cp, cl and cm above are the
+  // coupled ones.
+  std::optional<viscous_solution> viscous;
 };
 
 }  // namespace shearfoil::solver

@@ -25,6 +25,11 @@ class panel_system {
 
   // Source strengths for onset velocities v0 at the control points (eq. 2.20).
   Eigen::VectorXd solve_sources(const std::vector<vec2>& v0) const;
+  // Source strengths whose normal velocity at the control points is vn (a
+  // transpiration velocity, outward positive; the viscous displacement
+  // effect): the source matrix with right-hand side vn. Added to
+  // solve_sources(v0) it makes V . n = vn on the surface.
+  Eigen::VectorXd solve_transpiration_sources(const Eigen::VectorXd& vn) const;
   // Vortex strengths (eq. 2.21 with Kutta row 4.8); `extra` is the velocity of
   // the perturbation vorticity at the control points (empty for none).
   Eigen::VectorXd solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
