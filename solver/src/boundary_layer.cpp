@@ -493,20 +493,47 @@ viscous_solution analyze_boundary_layers(const panel_geometry& g, const Eigen::V
 
 namespace {
 
-// Transpiration velocity d(Ue delta*)/ds at every control point (units of
-// U_ref), by central differences along each side (the stagnation point has
-// zero mass defect; the last station is the trailing-edge node).
-Eigen::VectorXd transpiration(const viscous_solution& v, int n) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
-  for (const bool upper : {true, false}) {
-    const boundary_layer_side& b = upper ? v.upper : v.lower;
-    const std::size_t m = b.s.size();  // stations: panels from the stagnation point, then the TE node
-    for (std::size_t k = 0; k + 1 < m; ++k) {
-      const double s0 = k ? b.s[k - 1] : 0.0, m0 = k ? b.ue[k - 1] * b.dstar[k - 1] : 0.0;
-      const double s1 = b.s[k + 1], m1 = b.ue[k + 1] * b.dstar[k + 1];
-      const int j = upper ? v.stagnation_panel + 1 + static_cast<int>(k) : v.stagnation_panel - static_cast<int>(k);
-      if (j >= 0 && j < n) q[j] = (m1 - m0) / (s1 - s0);
-    }
+// Transpiration velocity d(Ue delta*)/ds on every panel (units of U_ref), in
+// conservative form: the mass defect m = Ue delta* is taken piecewise linear
+// in contour arc length through the stations (zero at the stagnation point, the
+// trailing-edge values at the two ends) and q_j l_j is its change across panel
+// j in the flow direction, so that the panels' total outflow is exactly the
+// mass defect leaving at the trailing edge. Panels within transpiration_te_gap
+// of the trailing edge get none: there the mass defect passes into the wake,
+// which is not modelled, and the two trailing-edge panels' sources, close
+// together, make the direct iteration oscillate without converging.
+constexpr double transpiration_te_gap = 0.02;  // chords
+Eigen::VectorXd transpiration(const panel_geometry& g, const viscous_solution& v) {
+  const int n = g.size();
+  std::vector<double> sn(n + 1, 0.0);
+  for (int j = 0; j < n; ++j) sn[j + 1] = sn[j] + g.length[j];
+  // (contour arc length, m) from node 0 to node n through the stagnation point.
+  std::vector<std::pair<double, double>> pts;
+  const boundary_layer_side& lo = v.lower;
+  const boundary_layer_side& up = v.upper;
+  for (std::size_t k = lo.s.size(); k-- > 0;) pts.push_back({v.stagnation_s - lo.s[k], lo.ue[k] * lo.dstar[k]});
+  pts.push_back({v.stagnation_s, 0.0});
+  for (std::size_t k = 0; k < up.s.size(); ++k) pts.push_back({v.stagnation_s + up.s[k], up.ue[k] * up.dstar[k]});
+  auto m_at = [&](double s) {
+    auto it = std::lower_bound(pts.begin(), pts.end(), s, [](const auto& p, double x) { return p.first < x; });
+    if (it == pts.begin()) return it->second;
+    if (it == pts.end()) return pts.back().second;
+    const auto& b = *it;
+    const auto& a = *(it - 1);
+    return interp(a.first, a.second, b.first, b.second, s);
+  };
+  Eigen::VectorXd q(n);
+  for (int j = 0; j < n; ++j) {
+    const double m0 = m_at(sn[j]), m1 = m_at(sn[j + 1]);
+    double flux;
+    if (sn[j + 1] <= v.stagnation_s)
+      flux = m0 - m1;  // lower side: the flow runs toward node 0
+    else if (sn[j] >= v.stagnation_s)
+      flux = m1 - m0;
+    else
+      flux = m0 + m1;  // the panel holding the stagnation point
+    q[j] = flux / g.length[j];
+    if (0.5 * (g.nodes[j].x + g.nodes[j + 1].x) > 1.0 - transpiration_te_gap) q[j] = 0.0;
   }
   return q;
 }
@@ -519,10 +546,6 @@ viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>&
   viscous_solution first = analyze_boundary_layers(g, vs, u_ref, alpha, o);
   first.coupling = viscous_coupling::none;
   if (o.coupling == viscous_coupling::none || !first.ok) return first;
-  if (first.separated) {
-    first.coupling_message = "displacement coupling not attempted: the layer separates";
-    return first;
-  }
   const int n = g.size();
   constexpr int max_passes = 40;
   constexpr double relax = 0.5, tolerance = 1e-5;
@@ -530,7 +553,7 @@ viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>&
   viscous_solution cur = first;
   const Eigen::VectorXd sigma0 = sys.solve_sources(v0);
   for (int pass = 1; pass <= max_passes; ++pass) {
-    q += relax * (transpiration(cur, n) - q);
+    q += relax * (transpiration(g, cur) - q);
     const Eigen::VectorXd sigma = sigma0 + sys.solve_transpiration_sources(q * u_ref);
     const Eigen::VectorXd gamma = sys.solve_vortices(v0, sigma, extra);
     const Eigen::VectorXd vs_next = sys.surface_speed(v0, sigma, gamma, extra);

@@ -59,7 +59,7 @@ struct viscous_solution {
 };
 
 // Separation at or behind this x/c is reported but counts as trailing-edge
-// separation, not stall.
-inline constexpr double trailing_edge_separation_x = 0.95;
+// separation, not stall (the Squire-Young drag still stands for it).
+inline constexpr double trailing_edge_separation_x = 0.9;
 
 }  // namespace shearfoil::solver
