@@ -309,9 +309,13 @@ boundary_layer_side march_boundary_layer(const boundary_layer_input& in, double 
 
   // A turbulent step from a to b: direct while H stays below the separation
   // value; beyond it (where Head's H1(H) flattens and the direct march turns
-  // singular) inverse with H held at that value, as XFOIL's initial march
-  // holds Hk at its turbulent maximum, and the edge speed it implies is used.
+  // singular) inverse with H prescribed, as XFOIL's initial march does:
+  // max(H_a - 0.15 ds/theta_a, 2.4), so a layer that starts with the high H
+  // of a transitional bubble reattaches over a few momentum thicknesses and
+  // an attached layer that separates is held at H = 2.4; the edge speed the
+  // inverse step implies is used.
   bool turb_inverse = false;
+  bool reattaching = false;  // from transition until the first direct step
   auto turbulent_step = [&](const station& a, station& b) -> bool {
     station d = b;
     d.theta = a.theta;
@@ -319,12 +323,13 @@ boundary_layer_side march_boundary_layer(const boundary_layer_input& in, double 
     if (step(regime::turbulent, a, d, re, false) && d.h <= turbulent_h_sep) {
       b = d;
       turb_inverse = false;
+      reattaching = false;
       return true;
     }
     turb_inverse = true;
     station v = b;
     v.theta = a.theta;
-    v.h = turbulent_h_sep;
+    v.h = std::max(a.h - 0.15 * (b.s - a.s) / a.theta, turbulent_h_sep);
     v.ue = a.ue;
     if (!step(regime::turbulent, a, v, re, true)) return false;
     b = v;
@@ -366,11 +371,14 @@ boundary_layer_side march_boundary_layer(const boundary_layer_input& in, double 
       out.transition_x = interp(in.s[k - 1], in.x[k - 1], in.s[k], in.x[k], st);
       out.transition_forced = forced;
       r = regime::turbulent;
-      t.h = turbulent_h_start;
-      // After a laminar separation the turbulent layer returns to the
-      // inviscid edge speed (reattachment).
-      const double ue_t = lam_sep ? interp(in.s[k - 1], in.ue[k - 1], in.s[k], in.ue[k], st) : t.ue;
-      t.ue = ue_t;
+      // The turbulent layer starts with the laminar theta and displacement
+      // thickness (H continuous; at least 1.4), so the mass defect carries
+      // no jump into the displacement coupling.
+      t.h = std::max(t.h, turbulent_h_start);
+      reattaching = t.h > turbulent_h_sep;
+      // After a laminar separation (inverse mode, the bubble's plateau) the
+      // turbulent layer starts on the inviscid edge speed (reattachment).
+      if (lam_sep) t.ue = interp(in.s[k - 1], in.ue[k - 1], in.s[k], in.ue[k], st);
       if (nxt.s > t.s) {
         if (!turbulent_step(t, nxt))
           return fail("boundary layer: turbulent march failed at x/c = " + fixed(in.x[k]));
@@ -384,7 +392,7 @@ boundary_layer_side march_boundary_layer(const boundary_layer_input& in, double 
       if (!turbulent_step(cur, nxt))
         return fail("boundary layer: turbulent march failed at x/c = " + fixed(in.x[k]));
       nxt.n = cur.n;
-      if (!turb_sep && turb_inverse) {
+      if (!turb_sep && turb_inverse && !reattaching) {
         turb_sep = true;
         out.separation_x = in.x[k - 1] + (in.x[k] - in.x[k - 1]) *
                                              std::clamp((turbulent_h_sep - cur.h) / std::max(1e-12, nxt.h - cur.h), 0.0, 1.0);
@@ -547,8 +555,9 @@ viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>&
   first.coupling = viscous_coupling::none;
   if (o.coupling == viscous_coupling::none || !first.ok) return first;
   const int n = g.size();
-  constexpr int max_passes = 40;
-  constexpr double relax = 0.5, tolerance = 1e-5;
+  constexpr int max_passes = 100;
+  constexpr double tolerance = 1e-5;
+  double relax = 0.5, last_change = 1e300;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n), vs_now = vs;
   viscous_solution cur = first;
   const Eigen::VectorXd sigma0 = sys.solve_sources(v0);
@@ -559,6 +568,10 @@ viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>&
     const Eigen::VectorXd vs_next = sys.surface_speed(v0, sigma, gamma, extra);
     const double change = (vs_next - vs_now).cwiseAbs().maxCoeff() / u_ref;
     vs_now = vs_next;
+    // Adaptive under-relaxation: a pass that does not reduce the change (a
+    // transition point hopping between stations) reduces the step.
+    if (change > last_change) relax = std::max(0.05, 0.7 * relax);
+    last_change = change;
     viscous_solution next = analyze_boundary_layers(g, vs_now, u_ref, alpha, o);
     if (!next.ok || !std::isfinite(change)) {
       first.coupling_message = "displacement coupling failed at pass " + std::to_string(pass) + ": " +
