@@ -138,8 +138,35 @@ bool newton_step(regime r, const station& a, station& b, double re, bool inverse
   return false;
 }
 
-// A step from a to (s, ue), split in halves when Newton fails.
-bool step(regime r, const station& a, station& b, double re, bool inverse, int depth = 0) {
+bool step_once(regime r, const station& a, station& b, double re, bool inverse, int depth);
+
+// A step from a to (s, ue). Near the stagnation point, where the integrands
+// vary like 1/s, a direct step is split into geometric sub-steps of ratio at
+// most 1.2 in s (edge speed linear in s), so that the trapezoidal rule stays
+// accurate; a sub-step whose Newton solve fails is split in halves.
+bool step(regime r, const station& a, station& b, double re, bool inverse) {
+  constexpr double max_ratio = 1.2;
+  const double ratio = b.s / a.s;
+  if (inverse || !(ratio > max_ratio)) return step_once(r, a, b, re, inverse, 0);
+  const int parts = static_cast<int>(std::ceil(std::log(ratio) / std::log(max_ratio)));
+  station from = a;
+  for (int p = 1; p <= parts; ++p) {
+    station to = b;
+    if (p < parts) {
+      to.s = a.s * std::pow(ratio, double(p) / parts);
+      to.ue = a.ue + (b.ue - a.ue) * (to.s - a.s) / (b.s - a.s);
+    }
+    to.theta = from.theta;
+    to.h = from.h;
+    if (!step_once(r, from, to, re, false, 0)) return false;
+    from = to;
+  }
+  b = from;
+  return true;
+}
+
+// One step, split in halves when Newton fails.
+bool step_once(regime r, const station& a, station& b, double re, bool inverse, int depth) {
   station trial = b;
   if (trial.theta <= 0) trial.theta = a.theta;
   if (!inverse && trial.h <= 0) trial.h = a.h;
@@ -153,11 +180,11 @@ bool step(regime r, const station& a, station& b, double re, bool inverse, int d
   mid.ue = 0.5 * (a.ue + b.ue);
   mid.theta = a.theta;
   mid.h = inverse ? 0.5 * (a.h + b.h) : a.h;
-  if (!step(r, a, mid, re, inverse, depth + 1)) return false;
+  if (!step_once(r, a, mid, re, inverse, depth + 1)) return false;
   station end = b;
   end.theta = mid.theta;
   if (!inverse) end.h = mid.h;
-  if (!step(r, mid, end, re, inverse, depth + 1)) return false;
+  if (!step_once(r, mid, end, re, inverse, depth + 1)) return false;
   b = end;
   return true;
 }
