@@ -487,19 +487,25 @@ viscous_solution analyze_boundary_layers(const panel_geometry& g, const Eigen::V
     in.ue.push_back(in.ue.back());
     in.x.push_back(g.nodes[upper ? n : 0].x);
     in.drag_cos.push_back(in.drag_cos.back());
+    // A trip at x/c = xtr on the side's own surface acts only when it lies
+    // downstream of the stagnation point (as in XFOIL: a trip at x/c = 0 on
+    // the pressure side, whose stagnation point is behind the leading edge,
+    // is never reached).
     const std::optional<double> xtr = upper ? o.xtr_upper : o.xtr_lower;
     if (xtr) {
-      for (std::size_t k = 0; k < panels.size(); ++k) {
-        const int j = panels[k];
-        const bool own = upper ? j >= g.lower : j < g.lower;
-        if (own && g.control[j].x >= *xtr) {
-          const bool prev_own = k > 0 && (upper ? panels[k - 1] >= g.lower : panels[k - 1] < g.lower);
-          in.trip_s = prev_own ? interp(in.x[k - 1], in.s[k - 1], in.x[k], in.s[k], *xtr) : in.s[k];
-          if (k == 0 || !prev_own) in.trip_s = std::min(*in.trip_s, in.s[k]);
-          break;
-        }
+      std::optional<double> s_trip;  // contour arc length of the trip point
+      if (upper) {
+        for (int k = g.lower; k < n && !s_trip; ++k)
+          if (g.nodes[k + 1].x >= *xtr)
+            s_trip = sn[k] + g.length[k] * std::clamp((*xtr - g.nodes[k].x) / (g.nodes[k + 1].x - g.nodes[k].x), 0.0, 1.0);
+      } else {
+        for (int k = g.lower; k > 0 && !s_trip; --k)
+          if (g.nodes[k - 1].x >= *xtr)
+            s_trip = sn[k] - g.length[k - 1] *
+                                 std::clamp((*xtr - g.nodes[k].x) / (g.nodes[k - 1].x - g.nodes[k].x), 0.0, 1.0);
       }
-      if (!in.trip_s && *xtr <= 0.0) in.trip_s = in.s.front();
+      if (s_trip && upper && *s_trip > s_st) in.trip_s = std::max(*s_trip - s_st, 0.0);
+      if (s_trip && !upper && *s_trip < s_st) in.trip_s = std::max(s_st - *s_trip, 0.0);
     }
     return march_boundary_layer(in, o.reynolds, o.ncrit);
   };
