@@ -24,6 +24,7 @@
 
 #include "contract/assets.hpp"
 #include "contract/case_json.hpp"
+#include "contract/viscous_json.hpp"
 
 #if defined(SHEARFOIL_HAVE_SERVICE) && __has_include("service/service.hpp")
 #include "service/service.hpp"
@@ -46,7 +47,8 @@ constexpr const char* usage_text =
     "commands:\n"
     "  solve [--pretty] CASE.json   solve one case ('-' reads standard input) and print the\n"
     "                               result JSON on stdout (compact; indented with --pretty);\n"
-    "                               a sweep's table alone with --table, as CSV with --csv\n"
+    "                               a sweep's table alone with --table, as CSV with --csv;\n"
+    "                               a viscous case's boundary layers as CSV with --bl-csv\n"
     "  windfield [options]          print a wind-field document sampled from the built-in\n"
     "                               microburst (see 'shearfoil windfield --help')\n"
     "  schema case|result           print the JSON Schema of a case or of a result\n"
@@ -117,16 +119,18 @@ void print_json(const json& j, bool pretty) {
 }
 
 int cmd_solve(const std::vector<std::string>& args) {
-  bool pretty = false, table = false, csv = false;
+  bool pretty = false, table = false, csv = false, bl_csv = false;
   std::vector<std::string> files;
   for (const auto& a : args) {
     if (a == "--pretty") pretty = true;
+    else if (a == "--bl-csv") bl_csv = true;
     else if (a == "--compact") pretty = false;
     else if (a == "--table") table = true;
     else if (a == "--csv") table = csv = true;
     else if (a == "-h" || a == "--help") {
       std::cout << "usage: shearfoil solve [--pretty] [--table | --csv] CASE.json   ('-' reads standard input)\n"
-                   "  --table  print only a sweep's table (JSON); --csv  the table as CSV\n";
+                   "  --table  print only a sweep's table (JSON); --csv  the table as CSV\n"
+                   "  --bl-csv the boundary layers of a viscous case as CSV (x, s, Ue, delta*, theta, H, Cf, N)\n";
       return 0;
     } else if (a.size() > 1 && a[0] == '-') {
       error_line("solve: unknown option '" + a + "' (usage: shearfoil solve [--pretty] CASE.json)");
@@ -171,9 +175,18 @@ int cmd_solve(const std::vector<std::string>& args) {
     return 2;
   }
 
+  if (bl_csv && (sweep || !parsed.normalized.contains("viscous"))) {
+    error_line("solve: --bl-csv needs a single case with \"viscous\"");
+    return 2;
+  }
+
   const server::run_outcome outcome = server::run_case(parsed);
   auto print = [&] {
-    if (csv) {
+    if (bl_csv) {
+      const std::string text = server::boundary_layer_csv(outcome.result);
+      std::fwrite(text.data(), 1, text.size(), stdout);
+      std::fflush(stdout);
+    } else if (csv) {
       const std::string text = server::table_to_csv(outcome.result.value("table", json::object()));
       std::fwrite(text.data(), 1, text.size(), stdout);
       std::fflush(stdout);

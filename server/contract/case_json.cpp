@@ -56,6 +56,7 @@
 #include <valijson/validator.hpp>
 
 #include "contract/assets.hpp"
+#include "contract/viscous_json.hpp"
 #include "contract/windfield_detail.hpp"
 
 #ifndef SHEARFOIL_VERSION
@@ -1480,6 +1481,7 @@ parsed_case parse_case(const json& submitted, const windfield_resolver& resolver
   c.cp_reference.stagnation_streamline = ref.is_string();
   if (ref.is_object()) c.cp_reference.speed = ref.at("speed").get<double>();
   c.want_field = normalized.at("output").at("field").get<bool>();
+  c.viscous = viscous_options_of(normalized);
 
   result.value = std::move(c);
   result.normalized = std::move(normalized);
@@ -1540,6 +1542,7 @@ json result_to_json(const solver::solve_result& r, const json& normalized_case) 
                   {"stream_function", numbers(f.stream_function)},
                   {"inside", std::move(inside)}};
   }
+  if (r.viscous) j["viscous"] = viscous_to_json(*r.viscous);
   j["solver"] = {{"name", "shearfoil"}, {"version", std::string(version())}};
   return j;
 }
