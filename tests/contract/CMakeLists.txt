@@ -2,7 +2,7 @@
 # command line. The CLI tests run the real built executable as a subprocess.
 shearfoil_add_test(contract_test
   SOURCES parse_case_test.cpp dat_test.cpp result_json_test.cpp property_test.cpp
-          wind_case_test.cpp windfield_test.cpp run_case_test.cpp
+          wind_case_test.cpp windfield_test.cpp run_case_test.cpp viscous_test.cpp
   LIBS shearfoil_contract)
 
 shearfoil_add_test(contract_cli_test
