@@ -9,7 +9,8 @@ cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake pkg-config git ca-certificates
       libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev sqlite3 libspdlog-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      python3 curl)
+      python3 curl
+      xfoil)  # the live peer of the viscous tests (tests/support/xfoil)
 if [[ "${SHEARFOIL_WITH_BROWSER:-1}" == 1 ]]; then
   pkgs+=(chromium)
   # Node.js and npm usually come with the machine (often not as Debian's

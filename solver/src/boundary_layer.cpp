@@ -29,7 +29,7 @@ constexpr double turbulent_h_start = 1.4;
 std::string fixed(double v) {
   std::ostringstream os;
   os.setf(std::ios::fixed);
-  os.precision(3);
+  os.precision(v != 0.0 && std::abs(v) < 0.01 ? 5 : 3);
   os << v;
   return os.str();
 }
@@ -588,7 +588,12 @@ viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>&
   first.coupling = viscous_coupling::none;
   if (o.coupling == viscous_coupling::none || !first.ok) return first;
   const int n = g.size();
-  constexpr int max_passes = 100;
+  constexpr int max_passes = 80;
+  // An interaction still changing the surface speed by more than 1e-3 after
+  // 40 passes is oscillating (a transition point hopping between stations),
+  // not converging: stop there rather than spend 40 more passes.
+  constexpr int check_pass = 40;
+  constexpr double hopeless = 1e-3;
   constexpr double tolerance = 1e-5;
   double relax = 0.5, last_change = 1e300;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n), vs_now = vs;
@@ -613,13 +618,15 @@ viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>&
     }
     cur = std::move(next);
     cur.coupling_iterations = pass;
+    if (pass == check_pass && change > hopeless) break;
     if (change < tolerance) {
       cur.coupling = viscous_coupling::displacement;
       vs = vs_now;
       return cur;
     }
   }
-  first.coupling_message = "displacement coupling did not converge in " + std::to_string(max_passes) + " passes";
+  first.coupling_message = "displacement coupling did not converge (surface speed still changing by " +
+                           fixed(last_change) + " U_ref after " + std::to_string(cur.coupling_iterations) + " passes)";
   return first;
 }
 

@@ -80,7 +80,8 @@ viscous_solution analyze_boundary_layers(const panel_geometry& g, const Eigen::V
 // velocity is d(Ue delta*)/ds are added (so that V.n = d(Ue delta*)/ds on the
 // surface) and the vortices re-solved with the Kutta condition until the surface speed
 // changes by less than 1e-5 U_ref, under-relaxed (one half, reduced by 0.7
-// whenever a pass does not reduce the change), at most 100 passes; no
+// whenever a pass does not reduce the change), at most 80 passes, given up
+// after 40 when the change is still above 1e-3; no
 // transpiration on the last 2 % of chord (no wake model). vs is replaced by the coupled surface speed when the interaction
 // converged; otherwise it is left inviscid and the solution says why
 // (coupling_message, coupling = none).
