@@ -4,7 +4,7 @@
 #include <charconv>
 #include <cmath>
 
-namespace shearfoil::server {
+namespace shearfoil::contract {
 
 using nlohmann::json;
 
@@ -118,4 +118,4 @@ std::string boundary_layer_csv(const json& result) {
   return out;
 }
 
-}  // namespace shearfoil::server
+}  // namespace shearfoil::contract

@@ -9,7 +9,7 @@
 
 #include "shearfoil/solver/boundary_layer_types.hpp"
 
-namespace shearfoil::server {
+namespace shearfoil::contract {
 
 // From a normalized case (defaults filled); nullopt when it has no "viscous".
 std::optional<solver::viscous_options> viscous_options_of(const nlohmann::json& normalized_case);
@@ -22,4 +22,4 @@ nlohmann::json viscous_to_json(const solver::viscous_solution& v);
 // document's "viscous" object; empty when the result has none.
 std::string boundary_layer_csv(const nlohmann::json& result);
 
-}  // namespace shearfoil::server
+}  // namespace shearfoil::contract

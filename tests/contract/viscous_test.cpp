@@ -8,12 +8,14 @@
 
 #include "contract/case_json.hpp"
 #include "contract/cases.hpp"
+#include "contract/run_case.hpp"
+#include "contract/schema_check.hpp"
 #include "contract/viscous_json.hpp"
 
 namespace shearfoil::contract_test {
 namespace {
 
-using server::check_against_schema;
+using contract::check_against_schema;
 
 json viscous_case(const std::string& viscous) {
   json c = minimal_case();
@@ -24,7 +26,7 @@ json viscous_case(const std::string& viscous) {
 }
 
 TEST(viscous_case, defaults_and_conversion) {
-  const server::parsed_case p = server::parse_case(viscous_case(R"({"reynolds": 1e6})"));
+  const contract::parsed_case p = contract::parse_case(viscous_case(R"({"reynolds": 1e6})"));
   ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
   ASSERT_TRUE(p.value->viscous);
   EXPECT_EQ(p.value->viscous->reynolds, 1e6);
@@ -32,14 +34,14 @@ TEST(viscous_case, defaults_and_conversion) {
   EXPECT_FALSE(p.value->viscous->xtr_upper);
   EXPECT_EQ(p.value->viscous->coupling, solver::viscous_coupling::displacement);
   EXPECT_EQ(p.normalized.at("viscous").at("ncrit"), 9);
-  const server::parsed_case q = server::parse_case(
+  const contract::parsed_case q = contract::parse_case(
       viscous_case(R"({"reynolds": 3e6, "ncrit": 5, "xtr_upper": 0.1, "xtr_lower": 0.4, "coupling": "none"})"));
   ASSERT_TRUE(q.errors.empty()) << describe(q.errors);
   EXPECT_EQ(q.value->viscous->ncrit, 5.0);
   EXPECT_EQ(*q.value->viscous->xtr_upper, 0.1);
   EXPECT_EQ(*q.value->viscous->xtr_lower, 0.4);
   EXPECT_EQ(q.value->viscous->coupling, solver::viscous_coupling::none);
-  EXPECT_FALSE(server::parse_case(minimal_case()).value->viscous);  // absent: inviscid
+  EXPECT_FALSE(contract::parse_case(minimal_case()).value->viscous);  // absent: inviscid
 }
 
 TEST(viscous_case, bad_values_name_the_field) {
@@ -54,16 +56,16 @@ TEST(viscous_case, bad_values_name_the_field) {
                        bad{R"({"reynolds": 1e6, "xtr_lower": -0.1})", "/viscous/xtr_lower"},
                        bad{R"({"reynolds": 1e6, "coupling": "full"})", "/viscous/coupling"},
                        bad{R"({"ncrit": 9})", "/viscous"}, bad{R"({"reynolds": 1e6, "mach": 0.2})", "/viscous"}}) {
-    const server::parsed_case p = server::parse_case(viscous_case(b.viscous));
+    const contract::parsed_case p = contract::parse_case(viscous_case(b.viscous));
     ASSERT_FALSE(p.errors.empty()) << b.viscous;
     EXPECT_EQ(p.errors.front().pointer.rfind(b.pointer, 0), 0u) << b.viscous << ": " << describe(p.errors);
   }
 }
 
 TEST(viscous_result, validates_against_the_schema_and_has_the_numbers) {
-  const server::parsed_case p = server::parse_case(viscous_case(R"({"reynolds": 3e6})"));
+  const contract::parsed_case p = contract::parse_case(viscous_case(R"({"reynolds": 3e6})"));
   ASSERT_TRUE(p.errors.empty());
-  const server::run_outcome out = server::run_case(p);
+  const contract::run_outcome out = contract::run_case(p);
   const json& r = out.result;
   EXPECT_TRUE(check_against_schema("schema/result.schema.json", r).empty())
       << describe(check_against_schema("schema/result.schema.json", r));
@@ -80,7 +82,7 @@ TEST(viscous_result, validates_against_the_schema_and_has_the_numbers) {
   for (const char* key : {"s", "ue", "dstar", "theta", "h", "cf", "n", "state"})
     EXPECT_EQ(v.at("upper").at(key).size(), m) << key;
   // CSV: a header and one row per station of both sides.
-  const std::string csv = server::boundary_layer_csv(r);
+  const std::string csv = contract::boundary_layer_csv(r);
   std::istringstream is(csv);
   std::string line;
   std::getline(is, line);
@@ -88,14 +90,14 @@ TEST(viscous_result, validates_against_the_schema_and_has_the_numbers) {
   std::size_t rows = 0;
   while (std::getline(is, line)) ++rows;
   EXPECT_EQ(rows, m + v.at("lower").at("x").size());
-  EXPECT_TRUE(server::boundary_layer_csv(json::object()).empty());
+  EXPECT_TRUE(contract::boundary_layer_csv(json::object()).empty());
 }
 
 TEST(viscous_result, a_stalled_case_says_so_and_gives_no_drag) {
   // NACA 0012 at 18 degrees, Re 1e6: the suction side separates far forward.
   json c = viscous_case(R"({"reynolds": 1e6, "coupling": "none"})");
   c["alpha_deg"] = 18;
-  const server::run_outcome out = server::run_case(server::parse_case(c));
+  const contract::run_outcome out = contract::run_case(contract::parse_case(c));
   const json& v = out.result.at("viscous");
   EXPECT_TRUE(check_against_schema("schema/result.schema.json", out.result).empty());
   EXPECT_EQ(v.at("status"), "separated");
