@@ -16,6 +16,11 @@ info:
     (POST /v1/windfields, JSON or CSV) and referenced from cases by id
     (`"field": {"type": "stored", "id": "wf_3"}`).
 
+    A case with `"viscous": {"reynolds": ...}` also gets boundary layers, viscous drag,
+    transition and separation (the result's `viscous` object; see the schemas). Bad
+    viscous values (reynolds <= 0, ncrit outside 1..15, xtr outside 0..1) are a 422
+    naming the field, like any other.
+
     The case and result documents are JSON Schema draft-07 documents served by this
     API at /v1/schema/case and /v1/schema/result (repository files
     schema/case.schema.json and schema/result.schema.json); they are referenced below
