@@ -33,6 +33,7 @@ add_library(shearfoil_contract STATIC
   contract/run_case.cpp
   contract/schema_check.cpp
   contract/wind_field.cpp
+  contract/viscous_json.cpp
   "${SHEARFOIL_ASSETS_CPP}")
 target_include_directories(shearfoil_contract PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(shearfoil_contract SYSTEM PRIVATE "${SHEARFOIL_VALIJSON_DIR}")

@@ -537,5 +537,33 @@ TEST_F(Cli, ShippedExamples) {
   EXPECT_EQ(regenerated.out, json_text) << "examples/fields is stale: run scripts/make-sample-field.sh";
 }
 
+TEST_F(Cli, ViscousBadInputNamesTheFieldAndBoundaryLayerCsv) {
+  const bad_case cases[] = {
+      {"Re 0", R"({"viscous": {"reynolds": 0}})",
+       "shearfoil: invalid case: /viscous/reynolds: must be > 0 and ≤ 1000000000"},
+      {"ncrit 20", R"({"viscous": {"reynolds": 1e6, "ncrit": 20}})",
+       "shearfoil: invalid case: /viscous/ncrit: must be between 1 and 15"},
+      {"xtr 1.5", R"({"viscous": {"reynolds": 1e6, "xtr_upper": 1.5}})",
+       "shearfoil: invalid case: /viscous/xtr_upper: must be between 0 and 1"},
+  };
+  for (const auto& c : cases) {
+    json doc = minimal_case();
+    doc.merge_patch(json::parse(c.patch));
+    auto r = solve(doc);
+    EXPECT_EQ(r.code, 2) << c.what;
+    EXPECT_EQ(r.out, "") << c.what;
+    EXPECT_EQ(r.err, std::string(c.expected) + "\n") << c.what;
+  }
+  json doc = minimal_case();
+  doc["viscous"] = {{"reynolds", 1e6}};
+  auto r = run("solve --bl-csv -", write("viscous.json", doc.dump()));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("surface,x,s,ue,dstar,theta,h,cf,n,state\nupper,", 0), 0u) << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("\nlower,"), std::string::npos);
+  r = run("solve --bl-csv -", write("inviscid.json", minimal_case().dump()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
 }  // namespace
 }  // namespace shearfoil::contract_test
