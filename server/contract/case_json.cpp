@@ -438,6 +438,9 @@ parsed_case parse_case(const json& submitted, const windfield_resolver& resolver
       diags.push_back({{"draft"}, "is not allowed with a wind_field onset (the field carries its own vertical wind)"});
     onset_wind = check_wind_onset(normalized["onset"], resolver, diags);
   }
+  if (normalized.at("datum").is_object() && (wind || document.contains("draft")))
+    diags.push_back({{"datum"}, "a stated height needs a headwind without a draft (drafts and wind fields are "
+                                "transported from the square's inflow edge)"});
   sweep_plan plan;
   case_kind kind = wind ? case_kind::station : case_kind::single;
   if (normalized.contains("sweep")) {
@@ -482,6 +485,11 @@ parsed_case parse_case(const json& submitted, const windfield_resolver& resolver
   const json& ref = normalized.at("reference");
   c.cp_reference.stagnation_streamline = ref.is_string();
   if (ref.is_object()) c.cp_reference.speed = ref.at("speed").get<double>();
+  const json& datum = normalized.at("datum");
+  c.datum.kind = datum.is_object()            ? solver::datum_kind::height
+                 : datum == "inflow_edge"     ? solver::datum_kind::inflow_edge
+                                              : solver::datum_kind::stagnation_height;
+  if (datum.is_object()) c.datum.height = datum.at("height").get<double>();
   c.want_field = normalized.at("output").at("field").get<bool>();
   c.viscous = viscous_options_of(normalized);
 

@@ -44,7 +44,10 @@ json result_to_json(const solver::solve_result& r, const json& normalized_case) 
                     {"speed", number_or_null(r.reference_speed)},
                     {"u_upstream", number_or_null(r.u_upstream)},
                     {"x_upstream", number_or_null(r.x_upstream)},
-                    {"y_upstream", number_or_null(r.y_upstream)}};
+                    {"y_upstream", number_or_null(r.y_upstream)},
+                    {"datum", solver::to_string(r.datum_used)},
+                    {"datum_height", number_or_null(r.datum_height)}};
+  if (r.cl_uncertainty) j["cl_uncertainty"] = number_or_null(*r.cl_uncertainty);
   auto surface = [](const solver::surface_cp& sc) {
     return json{{"x", numbers(sc.x)}, {"y", numbers(sc.y)}, {"cp", numbers(sc.cp)}};
   };

@@ -65,9 +65,12 @@ std::optional<nlohmann::json> parse_body(const Request& req, Response& res) {
   }
   try {
     return nlohmann::json::parse(req.body);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double ("1e400"),
+    // whose message echoes the literal: keep the first 120 characters.
     std::string what = e.what();
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    if (what.size() > 120) what = what.substr(0, 120) + "... (" + std::to_string(what.size()) + " characters)";
     write_problem(res, {400, "malformed-json", "Malformed JSON", "the body is not valid JSON: " + what,
                         {{"errors", {{{"pointer", ""}, {"message", what}}}}}});
     return std::nullopt;
@@ -76,13 +79,18 @@ std::optional<nlohmann::json> parse_body(const Request& req, Response& res) {
 
 void validation_problem(Response& res, const std::vector<contract::field_error>& errors, const std::string& what,
                         const char* title) {
+  // At most the first 100 errors are listed; errors_total counts them all.
+  constexpr std::size_t max_listed_errors = 100;
   nlohmann::json list = nlohmann::json::array();
-  for (auto& e : errors) list.push_back({{"pointer", e.pointer}, {"message", e.message}});
+  for (std::size_t i = 0; i < errors.size() && i < max_listed_errors; ++i)
+    list.push_back({{"pointer", errors[i].pointer}, {"message", errors[i].message}});
   std::string detail = what + " has " + std::to_string(errors.size()) + " invalid field" +
                        (errors.size() == 1 ? "" : "s");
   if (!errors.empty()) detail += ": " + (errors[0].pointer.empty() ? std::string("(document)") : errors[0].pointer) +
                                  " " + errors[0].message;
-  write_problem(res, {422, "validation-error", title, detail, {{"errors", list}}});
+  nlohmann::json extra = {{"errors", list}};
+  if (errors.size() > max_listed_errors) extra["errors_total"] = errors.size();
+  write_problem(res, {422, "validation-error", title, detail, extra});
 }
 
 bool wants_csv(const Request& req, Response& res, bool& csv) {

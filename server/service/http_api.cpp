@@ -5,11 +5,14 @@
 // request metrics. The handlers live in one file per resource (api_*.cpp).
 #include "service/http_api.hpp"
 
+#include <strings.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
 
+#include "service/browser_guard.hpp"
 #include "service/api_support.hpp"
 #include "service/http_routes.hpp"
 #include "service/logging.hpp"
@@ -79,7 +82,9 @@ const route_method* find_method(const route& r, std::string_view method) {
 }
 
 bool authorized(const api_context& c, const Request& req) {
-  const std::string header = req.get_header_value("Authorization");
+  // The scheme is case-insensitive (RFC 9110 11.1): "bearer T" is "Bearer T".
+  std::string header = req.get_header_value("Authorization");
+  if (header.size() >= 7 && strncasecmp(header.c_str(), "bearer ", 7) == 0) header.replace(0, 7, "Bearer ");
   const std::string expected = "Bearer " + c.config.api_token;
   // Compare in time independent of where the first difference is.
   unsigned diff = header.size() != expected.size();
@@ -89,9 +94,20 @@ bool authorized(const api_context& c, const Request& req) {
   return diff == 0;
 }
 
-// route (404) -> method (405) -> bearer token (401) -> draining (503) -> handler.
+// Host and Origin (403) -> route (404) -> method (405) -> bearer token (401)
+// -> draining (503) -> handler.
 void dispatch(const api_context& c, const Request& req, Response& res) {
-  const route_match m = match(req.path);
+  if (auto refused = check_browser_request(req, browser_policy{c.config.bind, c.config.public_names})) {
+    write_problem(res, *refused);
+    return;
+  }
+  route_match m = match(req.path);
+  // Ids are canonical: no leading zeros ("/v1/jobs/00001") and no
+  // percent-encoding ("/v1/jobs/%31"): one resource, one URL.
+  if (m.entry && !m.id.empty() && std::string_view(m.entry->path).find("{id}") != std::string_view::npos) {
+    const std::string raw = req.target.substr(0, req.target.find('?'));
+    if (m.id.front() == '0' || raw != req.path) m.entry = nullptr;
+  }
   if (!m.entry) {
     write_problem(res, {404, "not-found", "Not Found", "no resource at " + req.path});
     return;
@@ -111,7 +127,11 @@ void dispatch(const api_context& c, const Request& req, Response& res) {
     return;
   }
   const bool mutating = method == "POST" || method == "DELETE";
-  if (mutating && !c.config.api_token.empty() && !authorized(c, req)) {
+  // --protect-reads: the API's reads and /metrics need the token too; the
+  // health probes, the page and the schemas stay open.
+  const bool protected_read =
+      c.config.protect_reads && (req.path.rfind("/v1/", 0) == 0 || req.path == "/metrics");
+  if ((mutating || protected_read) && !c.config.api_token.empty() && !authorized(c, req)) {
     res.set_header("WWW-Authenticate", "Bearer realm=\"shearfoil\"");
     write_problem(res, {401, "unauthorized", "Unauthorized",
                         "this server requires 'Authorization: Bearer <token>' on " + method + " requests"});
@@ -268,10 +288,21 @@ void install_api(httplib::Server& server, api_context ctx) {
   // arrive here with an empty body; ours already carry a problem document.
   const std::size_t max_body = std::max(ctx.config.max_body, ctx.config.max_windfield_body);
   server.set_error_handler(httplib::Server::HandlerWithResponse(
-      [max_body](const Request&, Response& res) {
+      [max_body](const Request& req, Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
         std::string detail = "the request could not be handled";
         std::string slug = "http-error";
+        // cpp-httplib answers 400 to a method outside its fixed set (PROPFIND,
+        // MKCOL, ...): that is 501 Not Implemented.
+        static const char* const known[] = {"GET",     "HEAD",    "POST",  "PUT",   "DELETE",
+                                            "CONNECT", "OPTIONS", "TRACE", "PATCH", "PRI"};
+        const bool token = !req.method.empty() && req.method.size() <= 32 &&
+                           std::all_of(req.method.begin(), req.method.end(), [](char ch) { return ch >= 'A' && ch <= 'Z'; });
+        if (res.status == 400 && token && std::find(std::begin(known), std::end(known), req.method) == std::end(known)) {
+          write_problem(res, {501, "method-not-implemented", "Not Implemented",
+                              "the method " + req.method + " is not implemented by this server"});
+          return httplib::Server::HandlerResponse::Handled;
+        }
         if (res.status == 413) {
           detail = "the request body is larger than " + std::to_string(max_body) + " bytes";
           slug = "body-too-large";
