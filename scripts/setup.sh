@@ -10,7 +10,8 @@ pkgs=(build-essential cmake pkg-config git ca-certificates
       libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev sqlite3 libspdlog-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       libpq-dev
-      python3 curl)
+      python3 curl
+      xfoil)  # the live peer of the viscous tests (tests/support/xfoil)
 # The PostgreSQL server runs the tests' throw-away clusters (the image needs
 # only the client library, libpq).
 if [[ "${SHEARFOIL_WITH_PG_SERVER:-1}" == 1 ]]; then

@@ -17,6 +17,7 @@
 #include "cli/cli.hpp"
 #include "contract/case_json.hpp"
 #include "contract/run_case.hpp"
+#include "contract/viscous_json.hpp"
 
 namespace shearfoil::cli {
 
@@ -24,16 +25,18 @@ namespace solver = shearfoil::solver;
 using json = nlohmann::json;
 
 int solve_command(const std::vector<std::string>& args) {
-  bool pretty = false, table = false, csv = false;
+  bool pretty = false, table = false, csv = false, bl_csv = false;
   std::vector<std::string> files;
   for (const auto& a : args) {
     if (a == "--pretty") pretty = true;
+    else if (a == "--bl-csv") bl_csv = true;
     else if (a == "--compact") pretty = false;
     else if (a == "--table") table = true;
     else if (a == "--csv") table = csv = true;
     else if (a == "-h" || a == "--help") {
       std::cout << "usage: shearfoil solve [--pretty] [--table | --csv] CASE.json   ('-' reads standard input)\n"
-                   "  --table  print only a sweep's table (JSON); --csv  the table as CSV\n";
+                   "  --table  print only a sweep's table (JSON); --csv  the table as CSV\n"
+                   "  --bl-csv the boundary layers of a viscous case as CSV (x, s, Ue, delta*, theta, H, Cf, N)\n";
       return 0;
     } else if (a.size() > 1 && a[0] == '-') {
       error_line("solve: unknown option '" + a + "' (usage: shearfoil solve [--pretty] CASE.json)");
@@ -78,9 +81,18 @@ int solve_command(const std::vector<std::string>& args) {
     return 2;
   }
 
+  if (bl_csv && (sweep || !parsed.normalized.contains("viscous"))) {
+    error_line("solve: --bl-csv needs a single case with \"viscous\"");
+    return 2;
+  }
+
   const contract::run_outcome outcome = contract::run_case(parsed);
   auto print = [&] {
-    if (csv) {
+    if (bl_csv) {
+      const std::string text = contract::boundary_layer_csv(outcome.result);
+      std::fwrite(text.data(), 1, text.size(), stdout);
+      std::fflush(stdout);
+    } else if (csv) {
       const std::string text = contract::table_to_csv(outcome.result.value("table", json::object()));
       std::fwrite(text.data(), 1, text.size(), stdout);
       std::fflush(stdout);

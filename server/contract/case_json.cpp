@@ -14,6 +14,7 @@
 
 #include "contract/dat_file.hpp"
 #include "contract/detail.hpp"
+#include "contract/viscous_json.hpp"
 #include "contract/wind_field.hpp"
 
 namespace shearfoil::contract {
@@ -490,6 +491,7 @@ parsed_case parse_case(const json& submitted, const windfield_resolver& resolver
                                               : solver::datum_kind::stagnation_height;
   if (datum.is_object()) c.datum.height = datum.at("height").get<double>();
   c.want_field = normalized.at("output").at("field").get<bool>();
+  c.viscous = viscous_options_of(normalized);
 
   result.value = std::move(c);
   result.normalized = std::move(normalized);

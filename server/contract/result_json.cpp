@@ -3,6 +3,7 @@
 // the optional grid field, the echoed case and the solver's name and
 // version. No NaN or infinity is written: such numbers become null.
 #include "contract/result_json.hpp"
+#include "contract/viscous_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -81,6 +82,7 @@ json result_to_json(const solver::solve_result& r, const json& normalized_case) 
                   {"stream_function", numbers(f.stream_function)},
                   {"inside", std::move(inside)}};
   }
+  if (r.viscous) j["viscous"] = viscous_to_json(*r.viscous);
   j["solver"] = {{"name", "shearfoil"}, {"version", std::string(version())}};
   return j;
 }

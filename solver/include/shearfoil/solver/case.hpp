@@ -13,6 +13,8 @@
 #include <variant>
 #include <vector>
 
+#include "shearfoil/solver/boundary_layer_types.hpp"
+
 namespace shearfoil::solver {
 
 struct vec2 {
@@ -166,6 +168,7 @@ struct solve_case {
   // the numerical uncertainty of Cl (rotational onsets, solve(case) only).
   bool estimate_uncertainty = true;
   bool want_field = false;  // return the grid fields of the rotational iteration
+  std::optional<viscous_options> viscous;  // boundary layers and drag; empty: inviscid
 };
 
 // ---------------------------------------------------------------- result
@@ -239,6 +242,10 @@ struct solve_result {
 
   surface_cp upper, lower;
   std::optional<grid_field> field;
+  // Boundary layers, viscous drag, transition and separation (when the case
+  // asks for them). With displacement coupling, cp, cl and cm above are the
+  // coupled ones.
+  std::optional<viscous_solution> viscous;
 };
 
 }  // namespace shearfoil::solver
