@@ -251,7 +251,10 @@ namespace {
 
 // Progress of one job, written to the database at most every `interval`:
 // the iteration and residual of a single solve, stations or angles of a
-// sweep. Progress is advisory: a failed write is logged and dropped.
+// sweep. The last report is always kept, and flush() writes it before the
+// job finishes, so a finished job's progress is its final iteration (or
+// done == total), never a sample from the middle of the run. Progress is
+// advisory: a failed write is logged and dropped.
 class progress_recorder {
  public:
   progress_recorder(job_store& store, std::int64_t job, const std::string& owner, std::chrono::milliseconds interval,
@@ -259,24 +262,47 @@ class progress_recorder {
       : store_(store), job_(job), owner_(owner), interval_(interval), unit_(unit) {}
 
   void iteration(int iteration, double residual) {
+    last_iteration_ = iteration;
+    last_residual_ = residual;
+    written_ = false;
     if (!due()) return;
-    try {
-      store_.record_progress(job_, owner_, iteration, std::isfinite(residual) ? residual : -1.0);
-    } catch (const std::exception& e) {
-      log_event(spdlog::level::debug, "progress not recorded", {{"job", job_}, {"error", e.what()}});
-    }
+    write_iteration();
   }
 
   void sweep(int done, int total) {
+    last_done_ = done;
+    last_total_ = total;
+    written_ = false;
     if (!due() && done != 0) return;
+    write_sweep();
+  }
+
+  // Writes the last report if the interval held it back.
+  void flush() {
+    if (written_) return;
+    if (last_iteration_ >= 0) write_iteration();
+    else if (last_total_ >= 0) write_sweep();
+  }
+
+ private:
+  void write_iteration() {
+    written_ = true;
     try {
-      store_.record_sweep_progress(job_, owner_, sweep_progress{done, total, unit_});
+      store_.record_progress(job_, owner_, last_iteration_, std::isfinite(last_residual_) ? last_residual_ : -1.0);
     } catch (const std::exception& e) {
       log_event(spdlog::level::debug, "progress not recorded", {{"job", job_}, {"error", e.what()}});
     }
   }
 
- private:
+  void write_sweep() {
+    written_ = true;
+    try {
+      store_.record_sweep_progress(job_, owner_, sweep_progress{last_done_, last_total_, unit_});
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::debug, "progress not recorded", {{"job", job_}, {"error", e.what()}});
+    }
+  }
+
   bool due() {
     auto now = clock_type::now();
     if (now - last_ < interval_) return false;
@@ -290,6 +316,10 @@ class progress_recorder {
   std::chrono::milliseconds interval_;
   const char* unit_;
   clock_type::time_point last_ = clock_type::now() - std::chrono::hours(1);
+  int last_iteration_ = -1;
+  double last_residual_ = 0.0;
+  int last_done_ = -1, last_total_ = -1;
+  bool written_ = true;
 };
 
 }  // namespace
@@ -326,6 +356,7 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
     finish_failed(run, "solver raised an unknown exception");
     return;
   }
+  progress.flush();
   record_outcome(run, parsed->kind, out);
 }
 

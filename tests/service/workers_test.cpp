@@ -6,6 +6,7 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <cmath>
 
 #include "contract/case_json.hpp"
 #include "service/workers.hpp"
@@ -178,6 +179,29 @@ TEST(Workers, ProgressWritesAreThrottled) {
   EXPECT_EQ(wait_terminal(*f.store, id).status, job_status::succeeded);
   EXPECT_GE(progress_writes.load(), 2);
   EXPECT_LE(progress_writes.load(), 8);  // ~ 500 ms / 100 ms, not one per iteration
+}
+
+// The throttle holds back all but the first report of a fast solve; the
+// finished job must still show the last iteration and its residual, which
+// is what the summary's iteration count says.
+TEST(Workers, AFinishedJobsProgressIsItsLastIteration) {
+  fixture f([](worker_options& o) {
+    o.progress_interval_ms = 60000;  // only the first report passes the throttle
+    o.solve = [](const solver::solve_case&, const solver::solve_control& c) {
+      for (int i = 1; i <= 12; ++i) c.progress(i, std::pow(10.0, -i));
+      auto r = converged_result();
+      r.iterations = 12;
+      return r;
+    };
+  });
+  auto id = submit(*f.store);
+  f.pool->notify();
+  auto r = wait_terminal(*f.store, id);
+  ASSERT_EQ(r.status, job_status::succeeded);
+  ASSERT_TRUE(r.progress_iteration.has_value());
+  EXPECT_EQ(*r.progress_iteration, 12);
+  ASSERT_TRUE(r.progress_residual.has_value());
+  EXPECT_DOUBLE_EQ(*r.progress_residual, 1e-12);
 }
 
 TEST(Workers, AFullDiskAtCompletionIsRetriedAndTheResultWrittenOnce) {
