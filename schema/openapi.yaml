@@ -273,6 +273,26 @@ paths:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/NotReady'}
+  /v1/jobs/{id}/shape.dat:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      summary: The paneled shape as a Selig .dat file (XFOIL LOAD, airfoiltools)
+      description: |
+        Single and station cases only (404 `not-a-single-case` for a sweep). A name line
+        ("NACA 2412 (100 panels, shearfoil)"), then one "x y" line per panel node in chords,
+        8 decimals, from the trailing edge over the upper surface to the leading edge and
+        back along the lower surface. `shearfoil solve --shape-dat CASE.json` prints the same.
+      operationId: getShapeDat
+      responses:
+        '200':
+          description: The coordinates.
+          content:
+            text/plain:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
   /v1/jobs/{id}/cancel:
     parameters:
       - $ref: '#/components/parameters/JobId'
@@ -622,6 +642,7 @@ components:
         cp: {type: string}
         cp_csv: {type: string}
         cp_svg: {type: string, description: Single and station cases.}
+        shape_dat: {type: string, description: Single and station cases; the paneled shape as a Selig .dat file.}
         table: {type: string, description: Sweeps (polar, flight).}
         table_csv: {type: string, description: Sweeps.}
         plot_svg: {type: string, description: Sweeps.}
@@ -654,6 +675,7 @@ components:
         kind: {$ref: '#/components/schemas/Kind'}
         status: {$ref: '#/components/schemas/Status'}
         name: {type: string, description: "The case's name, when it has one."}
+        description: {type: string, description: "One line naming the case for job lists: airfoil, onset type, a draft, and the angle of attack, the polar's range or \"flight\" (\"NACA 2412 · uniform · α 4°\")."}
         priority: {type: integer}
         attempts:
           type: integer

@@ -29,6 +29,7 @@ add_custom_command(
 add_library(shearfoil_contract STATIC
   contract/case_json.cpp
   contract/dat_file.cpp
+  contract/shape_dat.cpp
   contract/result_json.cpp
   contract/run_case.cpp
   contract/schema_check.cpp

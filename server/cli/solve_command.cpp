@@ -1,6 +1,9 @@
 // `shearfoil solve CASE.json`: one case (a single solve, a station in a wind
 // field, a polar or a flight) through contract::run_case, its result JSON on
-// stdout, or with --table / --csv a sweep's table alone.
+// stdout, or with --table / --csv a sweep's table alone; for a single case
+// --summary prints one line (cl, cd, cm_le, cm_c4, converged, iterations)
+// for scripts, --cp-csv the pressure distribution per panel as CSV and
+// --shape-dat the paneled shape as a Selig .dat file.
 //
 // Exit codes: 0 a result was printed (also when the iteration did not
 // converge, or some rows of a sweep failed: see "converged", "status" and
@@ -17,26 +20,54 @@
 #include "cli/cli.hpp"
 #include "contract/case_json.hpp"
 #include "contract/run_case.hpp"
+#include "contract/shape_dat.hpp"
+#include "service/cp_output.hpp"
 
 namespace shearfoil::cli {
 
 namespace solver = shearfoil::solver;
 using json = nlohmann::json;
 
+namespace {
+
+constexpr const char* usage =
+    "usage: shearfoil solve [--pretty] [--table | --csv | --summary | --cp-csv | --shape-dat] CASE.json   ('-' reads standard input)";
+
+// "cl=0.25 cd=-1e-05 cm_le=-0.06 cm_c4=0.0002 converged=true iterations=12":
+// numbers in shortest round-trip form, null where the solver had none.
+std::string summary_line(const json& result) {
+  std::string line;
+  for (const char* key : {"cl", "cd", "cm_le", "cm_c4", "converged", "iterations"}) {
+    if (!line.empty()) line += ' ';
+    line += key;
+    line += '=';
+    line += result.value(key, json()).dump();
+  }
+  return line + "\n";
+}
+
+}  // namespace
+
 int solve_command(const std::vector<std::string>& args) {
-  bool pretty = false, table = false, csv = false;
+  bool pretty = false, table = false, csv = false, summary = false, cp_csv = false, shape = false;
   std::vector<std::string> files;
   for (const auto& a : args) {
     if (a == "--pretty") pretty = true;
     else if (a == "--compact") pretty = false;
     else if (a == "--table") table = true;
     else if (a == "--csv") table = csv = true;
+    else if (a == "--summary") summary = true;
+    else if (a == "--cp-csv") cp_csv = true;
+    else if (a == "--shape-dat") shape = true;
     else if (a == "-h" || a == "--help") {
-      std::cout << "usage: shearfoil solve [--pretty] [--table | --csv] CASE.json   ('-' reads standard input)\n"
-                   "  --table  print only a sweep's table (JSON); --csv  the table as CSV\n";
+      std::cout << usage << "\n"
+                   "  --table    print only a sweep's table (JSON); --csv  the table as CSV\n"
+                   "  --summary  a single case: one line, cl cd cm_le cm_c4 converged iterations\n"
+                   "  --cp-csv   a single case: surface,x,y,cp, one row per panel control point\n"
+                   "  --shape-dat  a single case: the paneled shape as a Selig .dat file\n";
       return 0;
     } else if (a.size() > 1 && a[0] == '-') {
-      error_line("solve: unknown option '" + a + "' (usage: shearfoil solve [--pretty] CASE.json)");
+      error_line("solve: unknown option '" + a + "' (" + usage + ")");
       return 2;
     } else {
       files.push_back(a);
@@ -78,9 +109,33 @@ int solve_command(const std::vector<std::string>& args) {
     return 2;
   }
 
+  if (int(table) + int(summary) + int(cp_csv) + int(shape) > 1) {
+    error_line("solve: choose one of --table / --csv, --summary, --cp-csv, --shape-dat");
+    return 2;
+  }
+  if ((summary || cp_csv || shape) && sweep) {
+    error_line(std::string("solve: ") + (summary ? "--summary" : cp_csv ? "--cp-csv" : "--shape-dat") +
+               " needs a single case; this is a " + std::string(contract::to_string(parsed.kind)) +
+               " sweep (use --table or --csv)");
+    return 2;
+  }
+
   const contract::run_outcome outcome = contract::run_case(parsed);
   auto print = [&] {
-    if (csv) {
+    if (summary) {
+      const std::string text = summary_line(outcome.result);
+      std::fwrite(text.data(), 1, text.size(), stdout);
+      std::fflush(stdout);
+    } else if (cp_csv) {
+      const auto cp = server::cp_from_result(outcome.result);
+      const std::string text = cp ? server::cp_csv(*cp) : std::string("surface,x,y,cp\n");
+      std::fwrite(text.data(), 1, text.size(), stdout);
+      std::fflush(stdout);
+    } else if (shape) {
+      const std::string text = contract::shape_dat(outcome.result).value_or(std::string());
+      std::fwrite(text.data(), 1, text.size(), stdout);
+      std::fflush(stdout);
+    } else if (csv) {
       const std::string text = contract::table_to_csv(outcome.result.value("table", json::object()));
       std::fwrite(text.data(), 1, text.size(), stdout);
       std::fflush(stdout);

@@ -1,10 +1,12 @@
 // The result routes of a finished single case: its result document (GET
 // /v1/jobs/{id}/result, any kind of job), and its surface pressure
 // distribution as JSON or CSV (GET .../cp) and as an SVG plot (GET
-// .../cp.svg). Cp routes answer 404 not-a-single-case for sweeps, whose rows
-// are in the sweep routes.
+// .../cp.svg), and its paneled shape as a Selig .dat file (GET .../shape.dat).
+// Cp and shape routes answer 404 not-a-single-case for sweeps, whose rows are
+// in the sweep routes.
 #include <cstdio>
 
+#include "contract/shape_dat.hpp"
 #include "service/api_support.hpp"
 #include "service/cp_output.hpp"
 #include "service/http_routes.hpp"
@@ -108,6 +110,23 @@ void get_cp_svg(const route_call& call) {
   res.set_content(cp_svg(*cp, title, subtitle), "image/svg+xml");
 }
 
+void get_shape_dat(const route_call& call) {
+  const auto& [c, req, res, _] = call;
+  auto id = job_id(call);
+  if (!id) return;
+  nlohmann::json result;
+  if (!read_cp(c, res, *id, &result)) return;
+  auto dat = contract::shape_dat(result);
+  if (!dat) {
+    write_problem(res, {500, "result-without-shape", "Result has no panel nodes",
+                        "the stored result of job " + std::to_string(*id) + " has no panels.nodes_x / nodes_y"});
+    return;
+  }
+  res.status = 200;
+  res.set_header("Content-Disposition", "inline; filename=\"job-" + std::to_string(*id) + "-shape.dat\"");
+  res.set_content(std::move(*dat), "text/plain; charset=utf-8");
+}
+
 }  // namespace
 
 std::vector<route> result_routes() {
@@ -115,6 +134,7 @@ std::vector<route> result_routes() {
       {"/v1/jobs/{id}/result", {{"GET", get_result}}},
       {"/v1/jobs/{id}/cp", {{"GET", get_cp}}},
       {"/v1/jobs/{id}/cp.svg", {{"GET", get_cp_svg}}},
+      {"/v1/jobs/{id}/shape.dat", {{"GET", get_shape_dat}}},
   };
 }
 

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "service/logging.hpp"
 #include "service/problem.hpp"
@@ -115,7 +118,49 @@ nlohmann::json links_for(std::int64_t id, std::string_view kind) {
           {"cp", self + "/cp"},
           {"cp_csv", self + "/cp?format=csv"},
           {"cp_svg", self + "/cp.svg"},
+          {"shape_dat", self + "/shape.dat"},
           {"cancel", self + "/cancel"}};
+}
+
+std::string describe_case(const nlohmann::json& c) {
+  if (!c.is_object()) return {};
+  auto number = [](const nlohmann::json& v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v.is_number() ? v.get<double>() : 0.0);
+    return std::string(buf);
+  };
+  std::vector<std::string> parts;
+  if (auto a = c.find("airfoil"); a != c.end() && a->is_object()) {
+    const std::string type = a->value("type", std::string());
+    if (auto code = a->find("code"); code != a->end() && code->is_string()) parts.push_back("NACA " + code->get<std::string>());
+    else if (type == "naca4") parts.push_back("NACA 4-digit");
+    else if (type == "joukowski") parts.push_back("Joukowski");
+    else if (auto name = a->find("name"); name != a->end() && name->is_string() && !name->get<std::string>().empty())
+      parts.push_back(name->get<std::string>());
+    else if (!type.empty()) parts.push_back(type);
+  }
+  if (auto o = c.find("onset"); o != c.end() && o->is_object()) {
+    std::string type = o->value("type", std::string());
+    std::replace(type.begin(), type.end(), '_', ' ');
+    if (!type.empty()) parts.push_back(type);
+  }
+  if (c.contains("draft") && c["draft"].is_object()) parts.push_back("draft");
+  const nlohmann::json* sweep = c.contains("sweep") && c["sweep"].is_object() ? &c["sweep"] : nullptr;
+  if (sweep && sweep->value("type", std::string()) == "polar" && sweep->contains("alpha_deg")) {
+    const nlohmann::json& alpha = (*sweep)["alpha_deg"];
+    if (alpha.is_object() && alpha.contains("from") && alpha.contains("to"))
+      parts.push_back("\xCE\xB1 " + number(alpha["from"]) + " to " + number(alpha["to"]) + "\xC2\xB0");
+    else if (alpha.is_array() && !alpha.empty())
+      parts.push_back("\xCE\xB1 " + number(alpha.front()) + " to " + number(alpha.back()) + "\xC2\xB0 (" +
+                      std::to_string(alpha.size()) + " angles)");
+  } else {
+    if (auto alpha = c.find("alpha_deg"); alpha != c.end() && alpha->is_number())
+      parts.push_back("\xCE\xB1 " + number(*alpha) + "\xC2\xB0");
+    if (sweep) parts.push_back("flight");
+  }
+  std::string text;
+  for (const auto& p : parts) text += (text.empty() ? "" : " \xC2\xB7 ") + p;
+  return text;
 }
 
 nlohmann::json job_json(const job_record& r, bool with_case) {
@@ -151,9 +196,10 @@ nlohmann::json job_json(const job_record& r, bool with_case) {
   }
   if (r.solve_ms) j["solve_ms"] = *r.solve_ms;
   j["links"] = links_for(r.id, r.kind);
-  if (with_case && !r.case_json.empty()) {
+  if (!r.case_json.empty()) {
     auto c = nlohmann::json::parse(r.case_json, nullptr, false);
-    if (!c.is_discarded()) {
+    if (!c.is_discarded()) j["description"] = describe_case(c);
+    if (with_case && !c.is_discarded()) {
       if (j.contains("progress") && j["progress"].contains("iteration") && c.contains("iteration") && c["iteration"].is_object() &&
           c["iteration"].contains("max"))
         j["progress"]["max_iterations"] = c["iteration"]["max"];

@@ -46,6 +46,13 @@ bool is_sweep_kind(std::string_view kind);
 std::string kind_of(const job_record& r);  // "single" for an empty kind
 
 nlohmann::json links_for(std::int64_t id, std::string_view kind);
+// One line naming a case for job lists: "NACA 2412 · uniform · α 4°",
+// "NACA 0012 · linear shear · α -2 to 2°" for a polar, "... · flight" for a
+// flight sweep. Empty for a document that is not an object.
+std::string describe_case(const nlohmann::json& c);
+
+// The job resource; every form carries "description" (describe_case of the
+// stored case), the full case only `with_case`.
 nlohmann::json job_json(const job_record& r, bool with_case);
 
 // The job id of a /v1/jobs/{id} route, or nullopt after answering 404.

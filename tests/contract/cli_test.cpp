@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -286,6 +287,71 @@ TEST_F(Cli, UniformNaca2412AtFourDegrees) {
   EXPECT_EQ(json::parse(p.out), j);
 }
 
+// --summary: one line whose numbers are the full result's, bit for bit
+// (shortest round-trip form); --cp-csv: the surface arrays, one row per
+// control point. Both refuse a sweep, as --table refuses a single case.
+TEST_F(Cli, SummaryAndCpCsvForASingleCase) {
+  json c = json::parse(R"({"airfoil": {"type": "naca4", "code": "2412"}, "alpha_deg": 4,
+                           "onset": {"type": "uniform", "speed": 1}, "upper_panels": 30, "lower_panels": 30})");
+  auto full = solve(c);
+  ASSERT_EQ(full.code, 0) << full.err;
+  json j = parse_result(full);
+
+  auto s = solve(c, "--summary");
+  ASSERT_EQ(s.code, 0) << s.err;
+  ASSERT_TRUE(one_line(s.out)) << s.out;
+  std::map<std::string, json> fields;
+  std::istringstream words(s.out);
+  for (std::string w; words >> w;) {
+    auto eq = w.find('=');
+    ASSERT_NE(eq, std::string::npos) << w;
+    fields[w.substr(0, eq)] = json::parse(w.substr(eq + 1));
+  }
+  ASSERT_EQ(fields.size(), 6u) << s.out;
+  for (const char* key : {"cl", "cd", "cm_le", "cm_c4", "converged", "iterations"}) EXPECT_EQ(fields[key], j[key]) << key;
+
+  auto p = solve(c, "--cp-csv");
+  ASSERT_EQ(p.code, 0) << p.err;
+  std::istringstream lines(p.out);
+  std::string header;
+  std::getline(lines, header);
+  EXPECT_EQ(header.substr(0, 14), "surface,x,y,cp");
+  std::map<std::string, std::vector<std::array<double, 3>>> rows;
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::istringstream cells(line);
+    std::string surface, x, y, cp;
+    std::getline(cells, surface, ',');
+    std::getline(cells, x, ',');
+    std::getline(cells, y, ',');
+    std::getline(cells, cp, ',');
+    rows[surface].push_back({std::stod(x), std::stod(y), std::stod(cp)});
+  }
+  for (const char* side : {"upper", "lower"}) {
+    const json& arrays = j["surface"][side];
+    ASSERT_EQ(rows[side].size(), arrays["cp"].size()) << side;
+    ASSERT_EQ(rows[side].size(), 30u) << side;
+    for (std::size_t i = 0; i < rows[side].size(); ++i) {
+      EXPECT_EQ(rows[side][i][0], arrays["x"][i].get<double>());
+      EXPECT_EQ(rows[side][i][1], arrays["y"][i].get<double>());
+      EXPECT_EQ(rows[side][i][2], arrays["cp"][i].get<double>());
+    }
+  }
+
+  json polar = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"},
+    "sweep": {"type": "polar", "alpha_deg": {"from": 0, "to": 1, "step": 1}}})");
+  for (const char* flag : {"--summary", "--cp-csv"}) {
+    auto r = solve(polar, flag);
+    EXPECT_EQ(r.code, 2) << flag;
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("needs a single case"));
+  }
+  auto both = solve(c, "--summary --cp-csv");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_TRUE(one_line(both.err)) << both.err;
+}
+
 TEST_F(Cli, LinearShear) {
   json c = json::parse(R"({"airfoil": {"type": "joukowski"}, "alpha_deg": 4,
                            "onset": {"type": "linear_shear", "speed": 1, "shear": 0.2}})");
@@ -395,6 +461,27 @@ TEST_F(Cli, PolarPrintsASweepResultAndItsTable) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, contract::table_to_csv(j["table"]));
   EXPECT_THAT(r.out, StartsWith("alpha_deg,cl,cd,cm_le,cm_c4,converged,iterations,status,message\r\n-2,"));
+  // Cl at 0 deg of the symmetric section is zero to round-off in the table
+  // (|Cl| < 1e-12) and printed as 0, not as -1.4e-15.
+  ASSERT_LT(std::abs(rows[2][1].get<double>()), 1e-12);
+  EXPECT_THAT(r.out, HasSubstr("\r\n0,0,"));
+  json tiny = {{"columns", {"a", "b", "c", "d"}}, {"rows", {{-1.3841e-15, 1e-12, -2.5e-13, 0.00012}}}};
+  EXPECT_EQ(contract::table_to_csv(tiny), "a,b,c,d\r\n0,1e-12,0,0.00012\r\n");
+
+  // The same range descending: the same angles in reverse order, each with
+  // the coefficients the ascending sweep gave it.
+  json down = polar;
+  down["sweep"]["alpha_deg"] = {{"from", 2}, {"to", -2}, {"step", 1}};
+  r = solve(down, "--table");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json down_rows = json::parse(r.out)["rows"];
+  ASSERT_EQ(down_rows.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const json& a = rows[rows.size() - 1 - i];
+    EXPECT_EQ(down_rows[i][0], a[0]);
+    for (int col = 1; col <= 4; ++col)
+      EXPECT_DOUBLE_EQ(down_rows[i][col].get<double>(), a[col].get<double>()) << i << " " << col;
+  }
 
   r = solve(minimal_case(), "--table");
   EXPECT_EQ(r.code, 2);

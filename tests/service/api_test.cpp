@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <set>
 
+#include "contract/dat_file.hpp"
 #include "service_test_support.hpp"
 #include "xml_check.hpp"
 
@@ -96,7 +97,7 @@ TEST(Api, SchemasAndOpenApiDocument) {
   EXPECT_EQ(o->get_header_value("Content-Type"), "application/yaml");
   EXPECT_NE(o->body.find("openapi: 3.0"), std::string::npos);
   for (const char* path : {"/v1/jobs:", "/v1/jobs:batch:", "/v1/jobs/{id}:", "/v1/jobs/{id}/result:",
-                           "/v1/jobs/{id}/cp:", "/v1/jobs/{id}/cp.svg:", "/v1/jobs/{id}/cancel:",
+                           "/v1/jobs/{id}/cp:", "/v1/jobs/{id}/cp.svg:", "/v1/jobs/{id}/shape.dat:", "/v1/jobs/{id}/cancel:",
                            "/v1/schema/case:", "/v1/schema/result:", "/v1/openapi.yaml:", "/healthz:",
                            "/readyz:", "/metrics:", "  /:", "/v1/jobs/{id}/table:", "/v1/jobs/{id}/plot.svg:",
                            "/v1/windfields:", "/v1/windfields/{id}:"})
@@ -190,6 +191,45 @@ TEST(Api, CpAsJsonCsvAndSvg) {
   auto doc = parse_xml(svg->body);
   EXPECT_TRUE(doc.error.empty()) << doc.error;
   EXPECT_EQ(doc.elements.at(0).name, "svg");
+}
+
+// The paneled shape as a Selig .dat: it reads back through the case's own
+// .dat parser as the result's panel nodes, trailing edge -> upper -> leading
+// edge -> lower -> trailing edge, to the 8 decimals written. The finished
+// job's progress is its last iteration, the summary's count.
+TEST(Api, ShapeDatAndFinalProgressOfASucceededJob) {
+  test_server s;
+  auto c = s.client();
+  const std::string rotational = submit(c, gaussian_case());
+  auto done = wait_terminal(c, rotational);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  ASSERT_GT(done["summary"]["iterations"].get<int>(), 1) << done.dump();
+  ASSERT_TRUE(done["progress"].is_object()) << done.dump();
+  EXPECT_EQ(done["progress"]["iteration"], done["summary"]["iterations"]) << done.dump();
+
+  const std::string id = submit(c, uniform_case(2.0, 80));
+  ASSERT_EQ(wait_terminal(c, id)["status"], "succeeded");
+  auto result = json::parse(c.Get(("/v1/jobs/" + id + "/result").c_str())->body);
+
+  auto r = c.Get(("/v1/jobs/" + id + "/shape.dat").c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/plain; charset=utf-8");
+  auto dat = contract::parse_dat(r->body);
+  ASSERT_TRUE(dat.error.empty()) << dat.error;
+  EXPECT_FALSE(dat.lednicer);
+  EXPECT_EQ(dat.name.substr(0, 9), "NACA 2412") << dat.name;
+  const json& nx = result["panels"]["nodes_x"];
+  const json& ny = result["panels"]["nodes_y"];
+  ASSERT_EQ(dat.points.size(), nx.size());
+  const std::size_t n = nx.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    EXPECT_NEAR(dat.points[k].x, nx[n - 1 - k].get<double>(), 5e-9) << k;
+    EXPECT_NEAR(dat.points[k].y, ny[n - 1 - k].get<double>(), 5e-9) << k;
+  }
+  EXPECT_GT(dat.points[1].y, 0.0);      // the upper surface comes first
+  EXPECT_LT(dat.points[n - 2].y, 0.0);  // the lower surface last
+  expect_problem(c.Get("/v1/jobs/999/shape.dat"), 404, "shape of a missing job");
 }
 
 // A solve that iterates every 5 ms until canceled, reporting progress: the
