@@ -560,6 +560,7 @@
       delete element.dataset.value;
     }
     $('#result-note').textContent = '';
+    $('#single-links').hidden = true;
     clear_svg($('#cp-plot'), message);
     clear_svg($('#shape-plot'));
     clear_svg($('#history-plot'));
@@ -591,7 +592,7 @@
     show_views(kind);
     shown_result = { job_id, result };
     if (kind === 'polar' || kind === 'flight') render_sweep(job_id, result, kind, links);
-    else render_single(result, kind);
+    else render_single(job_id, result, kind, links);
     const onset = result.case && result.case.onset;
     if (onset && onset.type === 'wind_field') draw_wind_for_case(result.case, `Drawn for job ${job_id}.`);
     else schedule_form_redraw();
@@ -599,7 +600,14 @@
     $('.result-panel').dataset.job = String(job_id);
   }
 
-  function render_single(result, kind) {
+  function render_single(job_id, result, kind, links) {
+    const base = `/v1/jobs/${encodeURIComponent(job_id)}`;
+    $('#cp-csv').href = link_href(links, 'cp_csv', `${base}/cp?format=csv`);
+    $('#cp-csv').setAttribute('download', `job-${job_id}-cp.csv`);
+    $('#cp-svg').href = link_href(links, 'cp_svg', `${base}/cp.svg`);
+    $('#shape-dat').href = link_href(links, 'shape_dat', `${base}/shape.dat`);
+    $('#shape-dat').setAttribute('download', `job-${job_id}.dat`);
+    $('#single-links').hidden = false;
     set_value('cl', fixed(result.cl, 4), result.cl);
     set_value('cd', fixed(result.cd, 4), result.cd);
     set_value('cm-le', fixed(result.cm_le, 4), result.cm_le);
@@ -1208,6 +1216,12 @@
         label.textContent = String(name);
         id_cell.append(' ', label);
       }
+      if (job.description) {
+        const line = document.createElement('span');
+        line.className = 'job-description';
+        line.textContent = String(job.description);
+        id_cell.append(' ', line);
+      }
       const status_cell = document.createElement('td');
       const badge = document.createElement('span');
       badge.className = `badge ${String(job.status)}`;
@@ -1277,7 +1291,11 @@
     form.addEventListener('change', (event) => {
       const target = event.target;
       if (target.id === 'airfoil-kind') apply_joukowski_preset();
-      if (target.id === 'onset-type') apply_domain_default(target.value);
+      if (target.id === 'onset-type') {
+        apply_domain_default(target.value);
+        // The shown job solved another onset: its plots would sit under the new preview.
+        if (shown_result) clear_result();
+      }
       if (target.id === 'wind-length' || target.id === 'wind-speed') {
         convert_units(target.id === 'wind-length' ? 'length' : 'speed', target.dataset.previous, target.value);
         target.dataset.previous = target.value;

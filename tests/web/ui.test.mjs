@@ -171,6 +171,21 @@ test('the default case (NACA 2412, 100 panels, 4°, uniform) solves and shows th
   assert.match(await page.textContent('#cp-plot'), /Upper surface[\s\S]*Lower surface/);
   assert.equal((await page.textContent('#converged')).trim(), result.converged ? 'yes' : 'no');
 
+  // The Cp CSV, Cp SVG and Selig .dat links are the job's, and each answers
+  // with what it names: the CSV's rows are the result's surface points, the
+  // .dat has one line per panel node after its name line.
+  const href = (selector) => page.$eval(selector, (e) => e.getAttribute('href'));
+  assert.equal(await href('#cp-csv'), `/v1/jobs/${job_id}/cp?format=csv`);
+  assert.equal(await href('#cp-svg'), `/v1/jobs/${job_id}/cp.svg`);
+  assert.equal(await href('#shape-dat'), `/v1/jobs/${job_id}/shape.dat`);
+  const csv = await (await fetch(new URL(await href('#cp-csv'), base_url))).text();
+  assert.equal(csv.trim().split(/\r?\n/).length - 1, result.surface.upper.x.length + result.surface.lower.x.length);
+  const svg = await fetch(new URL(await href('#cp-svg'), base_url));
+  assert.equal(svg.headers.get('content-type'), 'image/svg+xml');
+  const dat = await (await fetch(new URL(await href('#shape-dat'), base_url))).text();
+  assert.equal(dat.trim().split('\n').length - 1, result.panels.nodes_x.length);
+  assert.match(dat, /^NACA 2412/);
+
   // Fits 1280 px without horizontal scrolling.
   const scroll_width = await page.evaluate(() => document.documentElement.scrollWidth);
   assert.ok(scroll_width <= 1280, `page is ${scroll_width} px wide`);
@@ -207,6 +222,9 @@ test('the recent-jobs table lists the job, and choosing it shows its result', { 
   const row = page.locator(`#jobs tbody tr[data-id="${finished.id}"]`);
   await row.waitFor();
   assert.match(await row.textContent(), /succeeded/);
+  // An unnamed job is listed by what it is, not only by its number.
+  assert.equal(finished.description, 'NACA 2412 · uniform · α 4°');
+  assert.equal((await row.locator('.job-description').textContent()).trim(), finished.description);
 
   // Clear what is shown, then bring the job back from the table.
   await page.reload();
@@ -217,6 +235,21 @@ test('the recent-jobs table lists the job, and choosing it shows its result', { 
   const result = await api_json(`/v1/jobs/${encodeURIComponent(finished.id)}/result`);
   const cl = await shown_number('#cl');
   assert.ok(Math.abs(cl.value - result.cl) <= 0.5 * 10 ** -cl.decimals + 1e-12);
+});
+
+test('switching the onset type clears the previous job\'s plots and links', { timeout: 60000 }, async () => {
+  await page.reload();
+  await page.click('#submit');
+  await page.waitForSelector('#cp-plot polyline.upper');
+  await page.waitForSelector('#status[data-state="succeeded"]');
+  assert.equal(await page.isVisible('#cp-csv'), true);
+  await page.selectOption('#onset-type', 'linear_shear');
+  await page.waitForSelector('#cp-plot polyline.upper', { state: 'detached' });
+  assert.equal(await page.locator('#shape-plot polygon.airfoil').count(), 0);
+  assert.equal(await page.getAttribute('.result-panel', 'data-job'), null);
+  assert.equal(await page.isVisible('#cp-csv'), false);
+  assert.equal((await page.textContent('#cl')).trim(), '—');
+  await page.reload();
 });
 
 test('the onset and airfoil parameters shown follow the chosen type, and a Gaussian jet solves', { timeout: 90000 }, async () => {
