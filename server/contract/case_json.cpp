@@ -355,7 +355,8 @@ std::optional<wind_onset> check_wind_onset(json& onset, const windfield_resolver
 }
 
 // The angles of a polar: a list, or from..to by step (to included when it
-// lands on a step within 1e-9 step).
+// lands on a step within 1e-9 step). The step is a magnitude: to < from gives
+// a descending sweep from, from - step, ... as XFOIL's ASEQ 10 0 1 does.
 std::optional<std::vector<double>> polar_angles(const json& a, std::vector<diag>& out) {
   std::vector<double> alphas;
   if (a.is_array()) {
@@ -363,11 +364,8 @@ std::optional<std::vector<double>> polar_angles(const json& a, std::vector<diag>
     return alphas;
   }
   const double from = a.at("from").get<double>(), to = a.at("to").get<double>(), step = a.at("step").get<double>();
-  if (to < from) {
-    out.push_back({{"sweep", "alpha_deg", "to"}, "must be ≥ from (" + value_text(a.at("from")) + ")"});
-    return std::nullopt;
-  }
-  const double steps = std::floor((to - from) / step + 1e-9);
+  const double direction = to < from ? -1.0 : 1.0;
+  const double steps = std::floor(std::abs(to - from) / step + 1e-9);
   if (steps + 1 > 721) {
     out.push_back({{"sweep", "alpha_deg", "step"},
                    "gives " + number_text(steps + 1) + " angles from " + value_text(a.at("from")) + " to " +
@@ -375,7 +373,7 @@ std::optional<std::vector<double>> polar_angles(const json& a, std::vector<diag>
     return std::nullopt;
   }
   const int n = static_cast<int>(steps) + 1;
-  for (int i = 0; i < n; ++i) alphas.push_back(from + i * step);
+  for (int i = 0; i < n; ++i) alphas.push_back(from + direction * i * step);
   if (std::abs(alphas.back() - to) <= 1e-9 * step) alphas.back() = to;
   return alphas;
 }

@@ -376,10 +376,17 @@ run_outcome run_flight(const parsed_case& c, const run_control& control) {
 }
 
 // Shortest text that round-trips (17 significant digits at most).
+// Magnitudes below this are printed as 0: every table value (coefficients of
+// order 1e-3..10, angles in degrees, positions and winds in the case's units)
+// is far above it, and the sums behind a coefficient leave residues of about
+// n_panels * 1e-16 (Cl = -1.4e-15 for a symmetric section at 0 deg).
+constexpr double csv_round_off = 1e-12;
+
 std::string csv_number(const json& v) {
   if (v.is_number_integer()) return v.dump();
   const double d = v.get<double>();
   if (!std::isfinite(d)) return {};
+  if (std::abs(d) < csv_round_off) return "0";
   char buf[40];
   auto r = std::to_chars(buf, buf + sizeof buf, d);
   return r.ec == std::errc() ? std::string(buf, r.ptr) : std::string();

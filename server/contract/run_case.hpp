@@ -57,8 +57,9 @@ run_outcome run_case(const parsed_case& c, const run_control& control = {});
 // of column names, then one line per row; RFC 4180 quoting (fields with a
 // comma, quote, CR or LF are quoted, quotes doubled), CRLF line ends; null is
 // an empty field, booleans true/false, numbers the shortest text that round-
-// trips (17 significant digits at most). Returns "" for anything that is not
-// such a table.
+// trips (17 significant digits at most), and magnitudes below 1e-12 (round-off
+// residues of a zero, far below any table value) as 0. Returns "" for anything
+// that is not such a table.
 std::string table_to_csv(const nlohmann::json& table);
 
 }  // namespace shearfoil::contract

@@ -115,13 +115,10 @@ config_result parse_config(int argc, const char* const* argv,
     out.error = where(2) + ": must not be empty";
     return out;
   }
+  // One rule for the worker count, as --help and the README state it: 1 or 2
+  // (the solver may use at most 2 cores); anything else is an error.
   v = cfg.workers;
-  if (!int_value(3, 1, 1024, v)) return out;
-  if (v > max_workers) {
-    out.warnings.push_back(where(3) + ": " + std::to_string(v) + " capped at " +
-                           std::to_string(max_workers) + " (the solver may use at most 2 cores)");
-    v = max_workers;
-  }
+  if (!int_value(3, 1, max_workers, v)) return out;
   cfg.workers = static_cast<int>(v);
   v = static_cast<long long>(cfg.max_body);
   if (!int_value(4, 1024, 1LL << 30, v)) return out;

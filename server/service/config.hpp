@@ -4,7 +4,7 @@
 //   --port N         SHEARFOIL_PORT         8080 (0 picks a free port)
 //   --bind ADDR      SHEARFOIL_BIND         127.0.0.1 (the container uses 0.0.0.0)
 //   --db PATH        SHEARFOIL_DB           ./shearfoil.db
-//   --workers N      SHEARFOIL_WORKERS      2; solver threads, capped at 2
+//   --workers N      SHEARFOIL_WORKERS      2; solver threads, 1 or 2 (else an error)
 //   --max-body BYTES SHEARFOIL_MAX_BODY     1048576
 //   --api-token T    SHEARFOIL_API_TOKEN    none; when set, mutating requests need
 //                                           "Authorization: Bearer T"

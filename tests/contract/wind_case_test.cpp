@@ -269,6 +269,15 @@ TEST(Sweep, PolarAngles) {
   p = parse_case(doc);
   EXPECT_EQ(p.sweep.alphas_deg.size(), 4u);
   EXPECT_DOUBLE_EQ(p.sweep.alphas_deg.back(), 0.9);
+  // to < from descends by the step's magnitude, the end included the same way.
+  doc["sweep"]["alpha_deg"] = {{"from", 5}, {"to", 1}, {"step", 1}};
+  p = parse_case(doc);
+  ASSERT_TRUE(p.value) << describe(p.errors);
+  EXPECT_EQ(p.sweep.alphas_deg, (std::vector<double>{5, 4, 3, 2, 1}));
+  doc["sweep"]["alpha_deg"] = {{"from", 1}, {"to", 0}, {"step", 0.3}};
+  p = parse_case(doc);
+  ASSERT_EQ(p.sweep.alphas_deg.size(), 4u);
+  EXPECT_DOUBLE_EQ(p.sweep.alphas_deg.back(), 0.1);
   // A list, in the given order.
   doc["sweep"]["alpha_deg"] = {5, -2, 0};
   p = parse_case(doc);
@@ -294,8 +303,8 @@ TEST(Sweep, PolarErrors) {
   };
   expect_one_error(with(json::parse(R"({"type": "polar", "alpha_deg": {"from": -30, "to": 30, "step": 0.05}})")),
                    "/sweep/alpha_deg/step", "gives 1201 angles from -30 to 30; at most 721");
-  expect_one_error(with(json::parse(R"({"type": "polar", "alpha_deg": {"from": 5, "to": 1, "step": 1}})")),
-                   "/sweep/alpha_deg/to", "must be ≥ from (5)");
+  expect_one_error(with(json::parse(R"({"type": "polar", "alpha_deg": {"from": 30, "to": -30, "step": 0.05}})")),
+                   "/sweep/alpha_deg/step", "gives 1201 angles from 30 to -30; at most 721");
   expect_one_error(with(json::parse(R"({"type": "polar", "alpha_deg": {"from": 0, "to": 1, "step": 0}})")),
                    "/sweep/alpha_deg/step", "must be > 0");
   expect_one_error(with(json::parse(R"({"type": "polar", "alpha_deg": [0, 31]})")), "/sweep/alpha_deg/1",

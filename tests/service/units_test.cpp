@@ -57,12 +57,22 @@ TEST(Config, EnvironmentThenFlagsWhichWin) {
   EXPECT_EQ(r.config->api_token, "s3cret");
 }
 
-TEST(Config, WorkersAreCappedAtTwo) {
-  auto r = parse({"--workers", "8"});
-  ASSERT_TRUE(r.config);
-  EXPECT_EQ(r.config->workers, 2);
-  ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("capped"), std::string::npos);
+// One rule, the one --help and the README state: 1 or 2 workers.
+TEST(Config, WorkersAreOneOrTwo) {
+  for (const char* ok : {"1", "2"}) {
+    auto r = parse({"--workers", ok});
+    ASSERT_TRUE(r.config) << r.error;
+    EXPECT_EQ(r.config->workers, std::stoi(ok));
+    EXPECT_TRUE(r.warnings.empty());
+  }
+  for (const char* bad : {"0", "3", "8", "1024"}) {
+    auto r = parse({"--workers", bad});
+    EXPECT_FALSE(r.config) << bad;
+    EXPECT_EQ(r.error, std::string("--workers/SHEARFOIL_WORKERS: must be an integer 1..2, got '") + bad + "'");
+  }
+  auto env = parse({}, {{"SHEARFOIL_WORKERS", "3"}});
+  EXPECT_FALSE(env.config);
+  EXPECT_NE(env.error.find("1..2"), std::string::npos) << env.error;
 }
 
 TEST(Config, BadValuesNameTheFlag) {
