@@ -272,7 +272,13 @@ void list_jobs(const route_call& call) {
   }
   auto page = c.store.list(status, limit, before);
   nlohmann::json jobs = nlohmann::json::array();
-  for (auto& r : page.jobs) jobs.push_back(job_json(r, false));
+  for (auto& r : page.jobs) {
+    // The page is read without the cases; each listed job's description
+    // needs its own (one primary-key read per listed job).
+    if (r.case_json.empty())
+      if (auto full = c.store.get(r.id, true)) r.case_json = std::move(full->case_json);
+    jobs.push_back(job_json(r, false));
+  }
   nlohmann::json body = {{"jobs", std::move(jobs)}};
   if (page.next_before) body["next_cursor"] = encode_cursor(*page.next_before);
   send_json(res, 200, body);

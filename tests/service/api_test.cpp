@@ -230,6 +230,18 @@ TEST(Api, ShapeDatAndFinalProgressOfASucceededJob) {
   EXPECT_GT(dat.points[1].y, 0.0);      // the upper surface comes first
   EXPECT_LT(dat.points[n - 2].y, 0.0);  // the lower surface last
   expect_problem(c.Get("/v1/jobs/999/shape.dat"), 404, "shape of a missing job");
+
+  // Listed and fetched jobs name their case in one line.
+  auto listed = json::parse(c.Get("/v1/jobs?limit=10")->body);
+  bool seen = false;
+  for (const auto& j : listed["jobs"]) {
+    if (j["id"] != id) continue;
+    seen = true;
+    EXPECT_EQ(j["description"], "NACA 2412 \xC2\xB7 uniform \xC2\xB7 \xCE\xB1 2\xC2\xB0");
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_EQ(json::parse(c.Get(("/v1/jobs/" + id).c_str())->body)["description"],
+            "NACA 2412 \xC2\xB7 uniform \xC2\xB7 \xCE\xB1 2\xC2\xB0");
 }
 
 // A solve that iterates every 5 ms until canceled, reporting progress: the
