@@ -277,7 +277,7 @@ TEST(Sweep, PolarAngles) {
   doc["sweep"]["alpha_deg"] = {{"from", 1}, {"to", 0}, {"step", 0.3}};
   p = parse_case(doc);
   ASSERT_EQ(p.sweep.alphas_deg.size(), 4u);
-  EXPECT_DOUBLE_EQ(p.sweep.alphas_deg.back(), 0.1);
+  EXPECT_NEAR(p.sweep.alphas_deg.back(), 0.1, 1e-15);  // 1 - 3 * 0.3, to round-off
   // A list, in the given order.
   doc["sweep"]["alpha_deg"] = {5, -2, 0};
   p = parse_case(doc);
