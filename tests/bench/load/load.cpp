@@ -39,7 +39,7 @@ namespace {
 using json = nlohmann::json;
 using clock_type = std::chrono::steady_clock;
 namespace fs = std::filesystem;
-using shearfoil::server::job_store;
+using shearfoil::server::open_job_store;
 using shearfoil::server::new_job;
 using shearfoil::server::store_options;
 
@@ -214,10 +214,10 @@ void throughput(const options& o, const fs::path& dir) {
 // marked succeeded with a small result each).
 void seed_finished(const std::string& db, int n) {
   {
-    job_store store(store_options{db});
+    const auto store = open_job_store(store_options{db});
     const std::string c = uniform_case(2.0).dump();
     std::vector<new_job> jobs(static_cast<std::size_t>(n), new_job{c, 0, ""});
-    store.submit(jobs, std::nullopt);
+    store->submit(jobs, std::nullopt);
   }
   sqlite3* h = nullptr;
   sqlite3_open(db.c_str(), &h);
@@ -278,17 +278,17 @@ void big_queue(const options& o, const fs::path& dir) {
   // Claims, with the 100 000 finished jobs and 1 000 queued ones; then with
   // 100 000 queued ones (the deepest queue index).
   auto claims = [&](const std::string& label, int queued) {
-    job_store store(store_options{db});
+    const auto store = open_job_store(store_options{db});
     std::vector<new_job> jobs(static_cast<std::size_t>(queued), new_job{uniform_case(3.0).dump(), 0, ""});
-    store.submit(jobs, std::nullopt);
+    store->submit(jobs, std::nullopt);
     std::vector<double> ms;
     for (int i = 0; i < 1000; ++i) {
       auto s = clock_type::now();
-      auto j = store.claim("bench", 60000);
+      auto j = store->claim("bench", 60000);
       double claim_ms = ms_since(s);
       if (!j) break;
       ms.push_back(claim_ms);
-      store.complete(j->id, "bench", "{}", {}, 0.0);
+      store->complete(j->id, "bench", "{}", {}, 0.0);
     }
     std::printf("%-40s p50 %.3f ms, p99 %.3f ms (target < 5 ms)\n", label.c_str(), percentile(ms, 50),
                 percentile(ms, 99));
