@@ -14,7 +14,17 @@ option(SHEARFOIL_SOLVER_ONLY "Build only the pure solver library and its tests (
 option(SHEARFOIL_BUILD_TESTS "Build the tests" ON)
 option(SHEARFOIL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+option(SHEARFOIL_WERROR "Treat compiler warnings as errors (ON in CI)" OFF)
+option(SHEARFOIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (use with Debug, where Eigen's assertions are on)" OFF)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(SHEARFOIL_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SHEARFOIL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(solver)
 if(NOT SHEARFOIL_SOLVER_ONLY)

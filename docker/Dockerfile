@@ -5,8 +5,9 @@
 #   build   - installs the build dependencies with scripts/setup.sh (the same
 #             package list as a developer machine; valijson's headers are
 #             unpacked from its .deb), compiles a Release build without tests.
-#   runtime - a slim base with only the shared libraries the executable links
-#             (SQLite, spdlog + fmt, Debian's compiled cpp-httplib + OpenSSL,
+#   runtime - a slim base with only the shared libraries the executables link
+#             (`shearfoil` for the CLI, `shearfoil-serve` for the service:
+#             SQLite, spdlog + fmt, Debian's compiled cpp-httplib + OpenSSL,
 #             brotli, zlib) and curl for the health check; runs as a non-root
 #             user.
 #
@@ -37,8 +38,9 @@ COPY web web
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
           -DSHEARFOIL_BUILD_TESTS=OFF -DSHEARFOIL_BUILD_BENCH=OFF \
  && cmake --build /build -j"$(nproc)" --target shearfoil \
- && install -D -m 0755 "$(find /build -type f -name shearfoil -perm -u+x | head -n 1)" /out/shearfoil \
- && strip /out/shearfoil \
+ && install -D -m 0755 /build/server/shearfoil /out/shearfoil \
+ && install -D -m 0755 /build/server/shearfoil-serve /out/shearfoil-serve \
+ && strip /out/shearfoil /out/shearfoil-serve \
  && /out/shearfoil --version
 
 # ---------------------------------------------------------------- runtime
@@ -53,9 +55,10 @@ RUN groupadd --system --gid 10001 shearfoil \
  && useradd --system --uid 10001 --gid shearfoil --home-dir /data --no-create-home \
             --shell /usr/sbin/nologin shearfoil \
  && mkdir -p /data && chown shearfoil:shearfoil /data && chmod 0750 /data
-COPY --from=build /out/shearfoil /usr/local/bin/shearfoil
+# `shearfoil serve` execs `shearfoil-serve` from the same directory.
+COPY --from=build /out/shearfoil /out/shearfoil-serve /usr/local/bin/
 # Fail the build here, not at start-up, if a shared library is missing.
-RUN if ldd /usr/local/bin/shearfoil | grep 'not found'; then exit 1; fi \
+RUN if ldd /usr/local/bin/shearfoil /usr/local/bin/shearfoil-serve | grep 'not found'; then exit 1; fi \
  && shearfoil --version
 
 ENV SHEARFOIL_DB=/data/shearfoil.db \

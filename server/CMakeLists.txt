@@ -64,12 +64,23 @@ target_include_directories(shearfoil_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(shearfoil_service PUBLIC shearfoil_contract SQLite::SQLite3
                       spdlog::spdlog PkgConfig::HTTPLIB Threads::Threads)
 
-# The executable: main.cpp dispatches to one file per subcommand (cli/).
+# The executable: main.cpp dispatches to one file per subcommand (cli/). It
+# links only the contract (solver, JSON, schemas): `shearfoil solve` maps
+# neither cpp-httplib nor OpenSSL. `shearfoil serve` replaces its process image
+# (execv, same pid, stdio and signals) with the sibling executable
+# `shearfoil-serve`, which holds the HTTP service; building `shearfoil` builds
+# both, and both must be installed in the same directory.
+add_executable(shearfoil_serve service/serve_main.cpp)
+set_target_properties(shearfoil_serve PROPERTIES OUTPUT_NAME shearfoil-serve)
+target_link_libraries(shearfoil_serve PRIVATE shearfoil_service)
+
 add_executable(shearfoil
   main.cpp
   cli/cli_io.cpp
   cli/schema_command.cpp
+  cli/serve_command.cpp
   cli/solve_command.cpp
   cli/wind_field_command.cpp)
-target_link_libraries(shearfoil PRIVATE shearfoil_contract shearfoil_service)
+target_link_libraries(shearfoil PRIVATE shearfoil_contract)
+add_dependencies(shearfoil shearfoil_serve)
 target_compile_definitions(shearfoil PRIVATE SHEARFOIL_VERSION="${PROJECT_VERSION}")

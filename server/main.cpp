@@ -11,7 +11,6 @@
 
 #include "cli/cli.hpp"
 #include "contract/result_json.hpp"
-#include "service/service.hpp"
 
 namespace {
 
@@ -61,8 +60,8 @@ int main(int argc, char** argv) {
     if (command == "solve") return cli::solve_command(args);
     if (command == "schema") return cli::schema_command(args);
     if (command == "windfield") return cli::wind_field_command(args);
-    // The service takes the arguments that follow the word "serve".
-    if (command == "serve") return shearfoil::server::run_service(argc - 2, argv + 2);
+    // The service (its own executable) takes the words that follow "serve".
+    if (command == "serve") return cli::serve_command(argv + 2);
   } catch (const std::exception& e) {
     error_line(std::string("internal error: ") + e.what());
     return 1;

@@ -1,7 +1,8 @@
 // What the subcommands of `shearfoil` share: one-line errors on stderr,
 // reading a case file (or standard input), printing JSON, and the entry
 // point of each subcommand (one file each: solve_command.cpp,
-// wind_field_command.cpp, schema_command.cpp; `serve` is server/service/).
+// wind_field_command.cpp, schema_command.cpp, serve_command.cpp; the service
+// itself is server/service/, in the separate executable `shearfoil-serve`).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -28,5 +29,10 @@ void print_json(const nlohmann::json& j, bool pretty);
 int solve_command(const std::vector<std::string>& args);
 int wind_field_command(const std::vector<std::string>& args);
 int schema_command(const std::vector<std::string>& args);
+
+// `serve`: replaces this process (execv: same pid, stdio, signals) with the
+// executable `shearfoil-serve` next to this one, passing `argv` (the words
+// after "serve"). Returns only on failure (exit code 1, one line on stderr).
+int serve_command(char** argv);
 
 }  // namespace shearfoil::cli

@@ -1,5 +1,5 @@
-// `shearfoil serve`: the HTTP job service. main.cpp hands it the
-// arguments that follow the word "serve".
+// `shearfoil serve`: the HTTP job service, run by the executable
+// `shearfoil-serve` (serve_main.cpp) with the arguments that follow "serve".
 #pragma once
 
 namespace shearfoil::server {
