@@ -93,4 +93,18 @@ BENCHMARK(BM_Crossing10x4)->Unit(benchmark::kMillisecond);
 static void BM_Crossing10x4Uniform(benchmark::State& state) { crossing(state, station_model::uniform_center); }
 BENCHMARK(BM_Crossing10x4Uniform)->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+// Google Benchmark's "Library was built as DEBUG" warning describes Debian's
+// build of libbenchmark (compiled without NDEBUG), not this program: the
+// context line says how the code under measurement was compiled.
+int main(int argc, char** argv) {
+#ifdef NDEBUG
+  benchmark::AddCustomContext("shearfoil_build", "optimized, NDEBUG (assertions off)");
+#else
+  benchmark::AddCustomContext("shearfoil_build", "NOT optimized for timing: assertions on");
+#endif
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

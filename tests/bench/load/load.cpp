@@ -299,10 +299,27 @@ void big_queue(const options& o, const fs::path& dir) {
 
 }  // namespace
 
+constexpr const char* usage_text =
+    "usage: shearfoil_load [--exe PATH] [--clients 32] [--seconds 20] [--jobs 20000]\n"
+    "                      [--finished 100000] [--poll-ms 0] [--workers 2]\n"
+    "Load benchmark of `shearfoil serve` on 127.0.0.1 (bounded in time; prints numbers):\n"
+    "idle RSS, throughput and latency with N clients, listing and claim times with\n"
+    "--finished finished jobs in the database (0 skips that part).\n"
+    "  --poll-ms N  clients poll GET /v1/jobs/{id} every N ms instead of long-polling\n";
+
 int main(int argc, char** argv) {
   options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    std::string k = argv[i], v = argv[i + 1];
+  for (int i = 1; i < argc; i += 2) {
+    const std::string k = argv[i];
+    if (k == "--help" || k == "-h") {
+      std::fputs(usage_text, stdout);
+      return 0;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "option %s needs a value\n%s", k.c_str(), usage_text);
+      return 2;
+    }
+    const std::string v = argv[i + 1];
     if (k == "--exe") o.exe = v;
     else if (k == "--clients") o.clients = std::stoi(v);
     else if (k == "--seconds") o.seconds = std::stod(v);
@@ -311,7 +328,7 @@ int main(int argc, char** argv) {
     else if (k == "--poll-ms") o.poll_ms = std::stoi(v);
     else if (k == "--workers") o.workers = std::stoi(v);
     else {
-      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      std::fprintf(stderr, "unknown option %s\n%s", k.c_str(), usage_text);
       return 2;
     }
   }
