@@ -12,6 +12,7 @@
 #include <map>
 #include <span>
 
+#include "contract/cost_model.hpp"
 #include "service/api_support.hpp"
 #include "service/http_routes.hpp"
 #include "service/problem.hpp"
@@ -167,6 +168,11 @@ void respond_submitted(const api_context& c, Response& res, const submit_outcome
   send_json(res, code, {{"jobs", list}});
 }
 
+// The per-job cost budget (--max-job-cost; contract/cost_model.hpp).
+double job_budget(const api_context& c) {
+  return c.config.max_job_cost > 0 ? c.config.max_job_cost : contract::default_max_job_cost;
+}
+
 void submit_one(const route_call& call) {
   const auto& [c, req, res, _] = call;
   auto doc = parse_body(req, res);
@@ -184,6 +190,10 @@ void submit_one(const route_call& call) {
     auto errors = parsed.errors;
     if (errors.empty()) errors.push_back({"", "invalid case"});
     validation_problem(res, errors, "the case");
+    return;
+  }
+  if (auto over = contract::over_budget(parsed, contract::estimate_cost(parsed), job_budget(c)); !over.empty()) {
+    validation_problem(res, over, "the case");
     return;
   }
   const new_job job = job_of(parsed);
@@ -217,6 +227,7 @@ void submit_batch(const route_call& call) {
   std::vector<std::optional<parsed_case>> parsed_all;
   std::vector<std::size_t> costs;
   std::size_t kept = 0;
+  double total_cost = 0.0;
   jobs.reserve(doc->size());
   request_resolver fields{c.store};
   for (std::size_t i = 0; i < doc->size(); ++i) {
@@ -225,6 +236,12 @@ void submit_batch(const route_call& call) {
     parsed_case parsed = parse_case((*doc)[i], fields.get());
     for (auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.message});
     if (parsed.errors.empty() && !parsed.value) errors.push_back({prefix, "invalid case"});
+    if (parsed.value) {
+      const contract::cost_estimate cost = contract::estimate_cost(parsed);
+      total_cost += cost.seconds;
+      for (auto& e : contract::over_budget(parsed, cost, job_budget(c), prefix)) errors.push_back(std::move(e));
+    }
+    if (errors.size() > 1000) break;  // enough to report (the first 100 are listed)
     if (errors.empty()) {
       jobs.push_back(job_of(parsed));
       const std::size_t size = remembered_size(jobs.back(), fields.bytes);
@@ -236,6 +253,16 @@ void submit_batch(const route_call& call) {
         parsed_all.push_back(std::nullopt);
       }
     }
+  }
+  const double batch_budget =
+      c.config.max_batch_cost > 0 ? c.config.max_batch_cost : contract::default_max_batch_cost;
+  if (errors.empty() && total_cost > batch_budget) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "estimated total cost %.0f core-seconds of %zu cases exceeds the budget of %.0f per batch "
+                  "(--max-batch-cost); submit fewer or lighter cases",
+                  total_cost, doc->size(), batch_budget);
+    errors.push_back({"", text});
   }
   if (!errors.empty()) {
     validation_problem(res, errors, "the batch");

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <nlohmann/json.hpp>
 
@@ -161,7 +162,7 @@ bool worker_pool::join(clock_type::time_point deadline) {
     all = false;
     if (auto id = slots_[i]->job.load()) {
       try {
-        store_.release(id, slots_[i]->owner);
+        store_.release(id, slots_[i]->owner, options_.max_attempts);
       } catch (const std::exception& e) {
         log_event(spdlog::level::err, "could not requeue a job at shutdown", {{"job", id}, {"error", e.what()}});
       }
@@ -298,11 +299,26 @@ class progress_recorder {
 void worker_pool::execute(slot& s, const claimed_job& job) {
   s.cancel = false;
   s.interrupted = false;
+  s.timed_out = false;
+  s.deadline_ns = options_.time_limit_seconds > 0
+                      ? std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            (clock_type::now() + std::chrono::duration_cast<clock_type::duration>(
+                                                     std::chrono::duration<double>(options_.time_limit_seconds)))
+                                .time_since_epoch())
+                            .count()
+                      : 0;
   {
     std::lock_guard lock(mutex_);
     s.job = job.id;
   }
   metrics_.add_workers_busy(1);
+  // A cancel that arrived between the claim and the line above found no slot
+  // running this job to flag in memory: read it from the store once.
+  try {
+    if (store_.cancel_requested(job.id)) s.cancel = true;
+  } catch (const std::exception&) {
+    // The supervisor reads it again within 250 ms.
+  }
   const job_run run{s, job, clock_type::now()};
 
   std::optional<parsed_case> parsed = case_of(run);
@@ -403,8 +419,17 @@ void worker_pool::finish_canceled(const job_run& run, const std::optional<std::s
                                   const result_summary& summary) {
   const double seconds = seconds_since(run.started);
   if (run.s.interrupted) {
-    persist("release", [&] { return store_.release(run.job.id, run.s.owner); });
-    log_event(spdlog::level::info, "job interrupted by shutdown; requeued", {{"job", run.job.id}});
+    persist("release", [&] { return store_.release(run.job.id, run.s.owner, options_.max_attempts); });
+    log_event(spdlog::level::info, "job interrupted by shutdown; requeued unless out of attempts",
+              {{"job", run.job.id}, {"attempt", run.job.attempts}});
+    return;
+  }
+  if (run.s.timed_out) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "time limit exceeded: stopped after %.1f s; a run may take at most %g s (--job-time-limit)", seconds,
+                  options_.time_limit_seconds);
+    finish_failed(run, text);
     return;
   }
   persist("cancel", [&] { return store_.finish_canceled(run.job.id, run.s.owner, partial, summary); });
@@ -429,13 +454,31 @@ void worker_pool::supervise() {
   auto last_renew = clock_type::now();
   auto last_reap = clock_type::now();
   const auto renew_every = std::chrono::milliseconds(std::max<std::int64_t>(options_.lease_ms / 3, 50));
+  auto last_upkeep = clock_type::now();
+  auto last_checkpoint_warning = clock_type::now() - std::chrono::hours(1);
+  std::int64_t checkpoint_failures = 0;
   while (!stopping_) {
+    // Wake for the store upkeep every 250 ms, and at the nearest time limit.
+    auto wake_at = last_upkeep + std::chrono::milliseconds(250);
+    for (auto& s : slots_)
+      if (auto d = s->deadline_ns.load(); d != 0 && s->job.load() != 0)
+        wake_at = std::min(wake_at, clock_type::time_point(std::chrono::duration_cast<clock_type::duration>(
+                                        std::chrono::nanoseconds(d))));
     {
       std::unique_lock lock(mutex_);
-      wake_.wait_for(lock, std::chrono::milliseconds(250), [&] { return stopping_.load(); });
+      wake_.wait_until(lock, wake_at, [&] { return stopping_.load(); });
     }
     if (stopping_) break;
     const auto now = clock_type::now();
+    for (auto& s : slots_) {
+      const auto d = s->deadline_ns.load();
+      if (d != 0 && s->job.load() != 0 && !s->cancel && now.time_since_epoch() >= std::chrono::nanoseconds(d)) {
+        s->timed_out = true;
+        s->cancel = true;
+      }
+    }
+    if (now - last_upkeep < std::chrono::milliseconds(250)) continue;
+    last_upkeep = now;
     const bool renew = now - last_renew >= renew_every;
     if (renew) last_renew = now;
     for (auto& s : slots_) {
@@ -451,8 +494,16 @@ void worker_pool::supervise() {
     if (options_.checkpoint) {
       try {
         store_.checkpoint();
+        checkpoint_failures = 0;
       } catch (const std::exception& e) {
-        log_event(spdlog::level::warn, "WAL checkpoint failed", {{"error", e.what()}});
+        // At most one warning a minute while it keeps failing (it is retried
+        // every 250 ms), with the count of failures since the last one.
+        ++checkpoint_failures;
+        if (now - last_checkpoint_warning >= std::chrono::minutes(1)) {
+          last_checkpoint_warning = now;
+          log_event(spdlog::level::warn, "WAL checkpoint failed",
+                    {{"error", e.what()}, {"failures", checkpoint_failures}});
+        }
       }
     }
     if (now - last_reap >= std::chrono::seconds(5)) {

@@ -33,9 +33,21 @@ const char* to_string(solve_status s) {
   return "unknown";
 }
 
+const char* to_string(datum_kind k) {
+  switch (k) {
+    case datum_kind::stagnation_height: return "stagnation_height";
+    case datum_kind::inflow_edge: return "inflow_edge";
+    case datum_kind::height: return "height";
+  }
+  return "unknown";
+}
+
 namespace {
 
 constexpr double pi = std::numbers::pi;
+// Length of the held datum's continuation beyond the square, in domain sizes
+// (vorticity_grid::set_continuation; 1 and 10 give the same Cl to 2e-4).
+constexpr double continuation_reach = 4.0;
 
 bool finite_all(std::initializer_list<double> xs) {
   return std::all_of(xs.begin(), xs.end(), [](double x) { return std::isfinite(x); });
@@ -93,6 +105,36 @@ class anderson_mixer {
   std::vector<Eigen::VectorXd> dx_, df_;
 };
 
+struct stagnation_point {
+  vec2 at;     // on the contour
+  vec2 probe;  // 1e-7 chord outside it along the normal
+};
+
+// The front stagnation point: V_s changes sign from negative (lower surface,
+// flow toward the TE is along -t) to positive; the crossing nearest the LE,
+// linear in arc length along control i -> node i+1 -> control i+1. Without a
+// crossing, the leading-edge node.
+stagnation_point find_stagnation(const panel_geometry& g, const Eigen::VectorXd& vs) {
+  const int n = g.size();
+  int best = -1;
+  for (int i = 0; i + 1 < n; ++i)
+    if (vs[i] < 0.0 && vs[i + 1] >= 0.0 && (best < 0 || g.control[i].x < g.control[best].x)) best = i;
+  vec2 s = g.nodes[g.lower];
+  vec2 nrm{-1.0, 0.0};
+  if (best >= 0) {
+    const double d0 = g.length[best] - g.cp_offset[best], d1 = g.cp_offset[best + 1];
+    const double at = vs[best] / (vs[best] - vs[best + 1]) * (d0 + d1);
+    const vec2 nd = g.nodes[best + 1];
+    const int pj = at <= d0 ? best : best + 1;
+    const vec2 c = g.control[pj];
+    const double u = at <= d0 ? at / d0 : (at - d0) / d1;
+    s = at <= d0 ? vec2{c.x + (nd.x - c.x) * u, c.y + (nd.y - c.y) * u}
+                 : vec2{nd.x + (c.x - nd.x) * u, nd.y + (c.y - nd.y) * u};
+    nrm = g.normal(pj);
+  }
+  return {s, {s.x + 1e-7 * nrm.x, s.y + 1e-7 * nrm.y}};
+}
+
 struct upstream_point {
   double x = 0, y = 0, speed = 0;
 };
@@ -112,27 +154,8 @@ struct upstream_point {
 template <class Psi>
 upstream_point find_upstream(const panel_geometry& g, const Eigen::VectorXd& vs, const onset_model& onset,
                              const domain& d, Psi psi) {
-  const int n = g.size();
-  // Stagnation point: V_s changes sign from negative (lower surface, flow
-  // toward the TE is along -t) to positive; take the crossing nearest the LE.
-  int best = -1;
-  for (int i = 0; i + 1 < n; ++i)
-    if (vs[i] < 0.0 && vs[i + 1] >= 0.0 && (best < 0 || g.control[i].x < g.control[best].x)) best = i;
-  vec2 s = g.nodes[g.lower];
-  vec2 nrm{-1.0, 0.0};
-  if (best >= 0) {
-    // Linear in arc length along control i -> node i+1 -> control i+1.
-    const double d0 = g.length[best] - g.cp_offset[best], d1 = g.cp_offset[best + 1];
-    const double at = vs[best] / (vs[best] - vs[best + 1]) * (d0 + d1);
-    const vec2 nd = g.nodes[best + 1];
-    const int pj = at <= d0 ? best : best + 1;
-    const vec2 c = g.control[pj];
-    const double u = at <= d0 ? at / d0 : (at - d0) / d1;
-    s = at <= d0 ? vec2{c.x + (nd.x - c.x) * u, c.y + (nd.y - c.y) * u}
-                 : vec2{nd.x + (c.x - nd.x) * u, nd.y + (c.y - nd.y) * u};
-    nrm = g.normal(pj);
-  }
-  const vec2 probe{s.x + 1e-7 * nrm.x, s.y + 1e-7 * nrm.y};
+  const stagnation_point sp = find_stagnation(g, vs);
+  const vec2 s = sp.at, probe = sp.probe;
   const double target = psi(probe);
   const double xl = d.center.x - 0.5 * d.size;
   const double yb = d.center.y - 0.5 * d.size, yt = d.center.y + 0.5 * d.size;
@@ -227,6 +250,11 @@ std::string validate(const solve_case& c) {
   if (!(c.iterate.relaxation > 0.0 && c.iterate.relaxation <= 1.0)) return "iteration.relaxation: must satisfy 0 < w <= 1";
   if (!c.cp_reference.stagnation_streamline && !(std::isfinite(c.cp_reference.speed) && c.cp_reference.speed > 0.0))
     return "reference.speed: must be > 0";
+  if (c.datum.kind == datum_kind::height) {
+    if (!std::isfinite(c.datum.height) || std::abs(c.datum.height) > 100.0)
+      return "datum.height: must be finite, |height| <= 100 chords";
+    if (c.vertical_draft) return "datum.height: a stated height needs a headwind without a draft";
+  }
   return {};
 }
 
@@ -257,33 +285,39 @@ bool same_domain(const domain& a, const domain& b) {
 constexpr std::size_t max_precomputed_stream = 2'000'000;  // grid nodes x panels (~32 MB)
 constexpr std::size_t max_precomputed_cells = 4'000'000;   // panels x grid nodes (~64 MB)
 
+bool stop_requested(const std::atomic<bool>* cancel) { return cancel && cancel->load(std::memory_order_relaxed); }
+
 void fill_cell_matrices(const vorticity_grid& grid, const panel_geometry& g, Eigen::MatrixXd& cu,
-                        Eigen::MatrixXd& cv) {
+                        Eigen::MatrixXd& cv, const std::atomic<bool>* cancel = nullptr) {
   const int n = g.size();
   const std::size_t g2 = grid.nodes().size();
   cu.resize(n, static_cast<Eigen::Index>(g2));
   cv.resize(n, static_cast<Eigen::Index>(g2));
-  for (std::size_t k = 0; k < g2; ++k)
+  for (std::size_t k = 0; k < g2; ++k) {
+    if (k % 64 == 0 && stop_requested(cancel)) return;
     for (int i = 0; i < n; ++i) {
-      const vec2 w = grid.blocked()[k] ? vec2{0.0, 0.0} : grid.unit_cell_velocity(k, g.control[i]);
+      const vec2 w = grid.outside_fraction()[k] == 0.0 ? vec2{0.0, 0.0} : grid.unit_cell_velocity(k, g.control[i]);
       cu(i, static_cast<Eigen::Index>(k)) = w.x;
       cv(i, static_cast<Eigen::Index>(k)) = w.y;
     }
+  }
 }
 }  // namespace
 
-void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field) {
+void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field, const std::atomic<bool>* cancel) {
   if (!pa.ready() || d.grid < 5 || !(d.size > 0.0)) return;
   auto gp = std::make_unique<grid_parts>();
   gp->d = d;
   const panel_geometry& g = pa.p_->g;
-  gp->grid.emplace(d, g, gp->placeholder);
+  gp->grid.emplace(d, g, gp->placeholder, cancel);
+  if (stop_requested(cancel)) return;
   const std::size_t g2 = gp->grid->nodes().size(), n = static_cast<std::size_t>(g.size());
   if (g2 * n <= max_precomputed_stream) {
     gp->si = point_stream_influence(g, gp->grid->nodes());
     if (with_field) gp->gi = point_influence(g, gp->grid->nodes());
   }
-  if (g2 * n <= max_precomputed_cells) fill_cell_matrices(*gp->grid, g, gp->cell_u, gp->cell_v);
+  if (g2 * n <= max_precomputed_cells) fill_cell_matrices(*gp->grid, g, gp->cell_u, gp->cell_v, cancel);
+  if (stop_requested(cancel)) return;
   pa.p_->grid = std::move(gp);
 }
 
@@ -330,7 +364,31 @@ solve_result solve(const solve_case& c, const solve_control& control) {
     r.converged = false;
     return r;
   }
-  return solve(pa, c, control);
+  solve_result r = solve(pa, c, control);
+  if (r.status == solve_status::ok && c.estimate_uncertainty &&
+      !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity()) {
+    // Two companions: half the grid resolution and half the panels on the
+    // same square; half the square at the same spacing (drafts are defined
+    // on the square, so only the first applies to them).
+    solve_case fine_grid = c, half_square = c;
+    for (solve_case* cc : {&fine_grid, &half_square}) {
+      cc->estimate_uncertainty = false;
+      cc->want_field = false;
+      cc->grid_domain.grid = (c.grid_domain.grid - 1) / 2 + 1;
+    }
+    fine_grid.panels.lower = std::max(2, c.panels.lower / 2);
+    fine_grid.panels.upper = std::max(2, c.panels.upper / 2);
+    half_square.grid_domain.size = 0.5 * c.grid_domain.size;
+    std::vector<const solve_case*> companions{&fine_grid};
+    if (!c.vertical_draft) companions.push_back(&half_square);
+    for (const solve_case* cc : companions) {
+      if (!validate(*cc).empty()) continue;
+      const solve_result rc = solve(*cc, {nullptr, control.cancel});
+      if (rc.status != solve_status::ok) continue;
+      r.cl_uncertainty = std::max(r.cl_uncertainty.value_or(0.0), std::abs(r.cl - rc.cl));
+    }
+  }
+  return r;
 }
 
 std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<double>& alphas_deg,
@@ -342,7 +400,7 @@ std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<dou
   // Rotational onsets (and field output) reuse one prepared grid across angles.
   const bool needs_grid =
       c.want_field || !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity();
-  if (st == solve_status::ok && needs_grid) prepare_grid(pa, c.grid_domain, c.want_field);
+  if (st == solve_status::ok && needs_grid) prepare_grid(pa, c.grid_domain, c.want_field, control.cancel);
   for (double a : alphas_deg) {
     if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
       solve_result r;
@@ -396,6 +454,16 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   const int n = g.size();
   const double alpha = c.alpha_deg * pi / 180.0;
 
+  // Every long loop below reads the cancel flag; a canceled solve returns
+  // at the next check and its partial arrays are never used.
+  const auto stopped = [&] { return stop_requested(control.cancel); };
+  const auto canceled = [&r] {
+    r = solve_result{};
+    r.status = solve_status::canceled;
+    r.message = "canceled";
+    r.converged = false;
+    return r;
+  };
   std::vector<vec2> v0(n);
   for (int i = 0; i < n; ++i) v0[i] = onset.velocity(g.control[i]);
   const Eigen::VectorXd sigma = sys->solve_sources(v0);
@@ -408,7 +476,8 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
     if (parts)
       grid.emplace(*parts->grid, onset);
     else
-      grid.emplace(c.grid_domain, g, onset);
+      grid.emplace(c.grid_domain, g, onset, control.cancel);
+    if (stopped()) return canceled();
   }
 
   // Panel influence at the grid nodes: precomputed (or prepared) when it fits.
@@ -438,6 +507,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       }
     }
     for (std::size_t k = 0; k < g2; ++k) {
+      if (k % 64 == 0 && stopped()) return canceled();
       const vec2 p = grid->nodes()[k];
       double ps = net_source_stream(g, sigma, p, interior);
       if (si) {
@@ -449,7 +519,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
     }
   }
   auto grid_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, std::vector<double>& out) {
-    grid->vorticity_stream_at_nodes(zp, out);
+    grid->vorticity_stream_at_nodes(zp, out, control.cancel);
     Eigen::VectorXd pv;
     if (si) pv = si->Pv * gamma;
     for (std::size_t k = 0; k < g2; ++k) {
@@ -457,6 +527,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       if (si) {
         v = pv[static_cast<Eigen::Index>(k)];
       } else {
+        if (k % 64 == 0 && stopped()) return;  // the caller sees the flag
         for (int j = 0; j < n; ++j) v += gamma[j] * unit_stream(g, j, grid->nodes()[k], interior).vortex;
       }
       out[k] += psi_fixed[k] + v;
@@ -472,7 +543,8 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       cell_u = &parts->cell_u;
       cell_v = &parts->cell_v;
     } else {
-      fill_cell_matrices(*grid, g, cell_u_own, cell_v_own);
+      fill_cell_matrices(*grid, g, cell_u_own, cell_v_own, control.cancel);
+      if (stopped()) return canceled();
     }
   }
 
@@ -485,6 +557,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
         u[k] = v[k] = 0.0;
         continue;
       }
+      if (!gi && k % 64 == 0 && stopped()) return;  // the caller sees the flag
       if (gi) {
         su = gi->Su.row(k).dot(sigma) + gi->Sv.row(k).dot(gamma);
         sv = gi->Sv.row(k).dot(sigma) - gi->Su.row(k).dot(gamma);
@@ -496,6 +569,23 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
       u[k] += grid->onset_u()[k] + su;
       v[k] += grid->onset_v()[k] + sv;
     }
+  };
+
+  // Which datum the iteration holds: a stated one for parallel headwinds,
+  // the inflow edge (VORFLD transport) otherwise.
+  const bool held = rotational && onset.parallel_headwind() && c.datum.kind != datum_kind::inflow_edge;
+  r.datum_used = held || !rotational ? c.datum.kind : datum_kind::inflow_edge;
+  double datum_height = c.datum.height;
+  // Total stream function at a point off the grid (onset, panels, cells).
+  std::vector<vec2> cont_unit[2];  // continuation velocity at the control points per unit displacement
+  if (held) {
+    grid->set_continuation(continuation_reach * c.grid_domain.size);
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < n; ++i) cont_unit[side].push_back(grid->continuation_unit_velocity(side, g.control[i]));
+  }
+  auto point_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, vec2 p) {
+    return onset.stream_function(p) + panel_stream_function(g, sigma, gamma, p) + grid->vorticity_stream(zp, p) +
+           grid->continuation_stream(zp, p);
   };
 
   Eigen::VectorXd gamma, gamma_prev;
@@ -520,19 +610,41 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
         const Eigen::VectorXd eu = *cell_u * z, ev = *cell_v * z;
         for (int i = 0; i < n; ++i) extra[i] = {eu[i], ev[i]};
       } else {
-        for (int i = 0; i < n; ++i) extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
+        for (int i = 0; i < n; ++i) {
+          if (i % 8 == 0 && stopped()) return canceled();
+          extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
+        }
       }
+      if (held)
+        for (int side = 0; side < 2; ++side) {
+          const double d = grid->edge_displacement(zeta_used, side);
+          for (int i = 0; i < n; ++i) {
+            extra[i].x += d * cont_unit[side][i].x;
+            extra[i].y += d * cont_unit[side][i].y;
+          }
+        }
     }
     gamma = sys->solve_vortices(v0, sigma, extra);
     r.iterations = k;
     if (!rotational) break;
     grid_stream(gamma, zeta_used, psi);
-    zeta_next = grid->transport(psi);
+    if (stopped()) return canceled();
+    if (held) grid->add_continuation_stream_at_nodes(zeta_used, psi);
+    if (held) {
+      // psi_body from the dividing streamline at the stagnation point; the
+      // shift maps it to psi_up(y_s).
+      const stagnation_point sp = find_stagnation(g, sys->surface_speed(v0, sigma, gamma, extra));
+      if (c.datum.kind == datum_kind::stagnation_height) datum_height = onset.wind_height(sp.at);
+      const double shift = onset.upstream_stream(datum_height) - point_stream(gamma, zeta_used, sp.probe);
+      zeta_next = grid->held_vorticity(psi, shift, datum_height);
+    } else {
+      zeta_next = grid->transport(psi);
+    }
     {
       const Eigen::Map<const Eigen::VectorXd> x(zeta_prime.data(), static_cast<Eigen::Index>(g2));
       const Eigen::Map<const Eigen::VectorXd> tx(zeta_next.data(), static_cast<Eigen::Index>(g2));
       const Eigen::VectorXd nx = mixer.next(x, tx);
-      for (std::size_t q = 0; q < g2; ++q) zeta_prime[q] = grid->blocked()[q] ? 0.0 : nx[static_cast<Eigen::Index>(q)];
+      for (std::size_t q = 0; q < g2; ++q) zeta_prime[q] = grid->outside_fraction()[q] == 0.0 ? 0.0 : nx[static_cast<Eigen::Index>(q)];
     }
     if (k > 1) {
       const double res = (gamma - gamma_prev).cwiseAbs().maxCoeff() / scale;
@@ -562,8 +674,15 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   const Eigen::VectorXd vs = sys->surface_speed(v0, sigma, gamma, extra);
 
   // U(y_inf): far-upstream speed on the stagnation streamline.
-  const upstream_point up =
+  upstream_point up =
       find_upstream(g, vs, onset, c.grid_domain, [&](vec2 p) { return onset.stream_function(p); });
+  if (held) {
+    // The layer held by the datum arrives at the stagnation point; y_upstream
+    // is where that layer crosses the left edge (airfoil axes).
+    up.speed = onset.upstream_speed(datum_height);
+    up.y = (datum_height + up.x * std::sin(alpha)) / std::cos(alpha);
+  }
+  r.datum_height = held ? datum_height : onset.wind_height({up.x, up.y});
   r.u_upstream = up.speed;
   r.y_upstream = up.y;
   r.x_upstream = up.x;
@@ -605,6 +724,7 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   if (c.want_field && grid) {
     grid_velocity(gamma, zeta_used);
     if (!rotational) grid_stream(gamma, zeta_used, psi);
+    if (stopped()) return canceled();
     grid_field fld;
     fld.n = grid->n();
     for (std::size_t k = 0; k < g2; ++k) {
