@@ -9,7 +9,8 @@
 #      numerical tests fast enough), running the unit and API test executables.
 #      Left out there, because they multiply the sanitizers' cost without
 #      exercising other code: the multi-process tests (service_process_test,
-#      service_workers_test), the fuzz test, the Euler reference solvers and
+#      service_workers_test), the fuzz and hostile-traffic tests, the Euler
+#      reference solvers and
 #      the browser test (all run in step 0, the Release build).
 # Prints the wall time of each step. Assumes scripts/setup.sh has run.
 set -euo pipefail
@@ -26,7 +27,8 @@ elapsed "solver-only build and tests"
 
 sanitized_tests=(
   support_self_test
-  solver_geometry_test solver_influence_test solver_rotational_test
+  solver_geometry_test solver_coordinates_test solver_influence_test
+  solver_rotational_test solver_datum_test
   solver_exact_solutions_test solver_seed_results_test solver_properties_test
   solver_wind_field_test solver_flight_test solver_station_rotational_test
   contract_test contract_cli_test
