@@ -7,11 +7,10 @@
 #   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer in
 #      build-sanitize/ (NDEBUG off, so Eigen's assertions are on; -O1 keeps the
 #      numerical tests fast enough), running the unit and API test executables.
-#      Left out there, because they multiply the sanitizers' cost without
-#      exercising other code: the multi-process tests (service_process_test,
-#      service_workers_test), the fuzz and hostile-traffic tests, the Euler
-#      reference solvers and
-#      the browser test (all run in step 0, the Release build).
+#      Left out there, to bound CI time (they run in the Release pass): the
+#      multi-process tests (service_process_test, service_workers_test), the
+#      fuzz and hostile-traffic tests, the Euler reference solvers and the
+#      browser test.
 # Prints the wall time of each step. Assumes scripts/setup.sh has run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
