@@ -31,6 +31,8 @@ constexpr const char* usage_text =
     "                               microburst (see 'shearfoil windfield --help')\n"
     "  schema case|result           print the JSON Schema of a case or of a result\n"
     "  serve [options]              run the HTTP service (see 'shearfoil serve --help')\n"
+    "  worker --db URI [options]    run solver threads on a PostgreSQL job store shared with\n"
+    "                               serve processes (see 'shearfoil worker --help')\n"
     "  --version                    print the version\n"
     "  --help                       print this help\n"
     "\n"
@@ -60,8 +62,10 @@ int main(int argc, char** argv) {
     if (command == "solve") return cli::solve_command(args);
     if (command == "schema") return cli::schema_command(args);
     if (command == "windfield") return cli::wind_field_command(args);
-    // The service (its own executable) takes the words that follow "serve".
-    if (command == "serve") return cli::serve_command(argv + 2);
+    // The service (its own executable, shearfoil-serve) takes the words that
+    // follow "serve"; "worker" runs its solver threads on a shared PostgreSQL
+    // job store, no HTTP side.
+    if (command == "serve" || command == "worker") return cli::serve_command(command, argv + 2);
   } catch (const std::exception& e) {
     error_line(std::string("internal error: ") + e.what());
     return 1;

@@ -30,9 +30,10 @@ int solve_command(const std::vector<std::string>& args);
 int wind_field_command(const std::vector<std::string>& args);
 int schema_command(const std::vector<std::string>& args);
 
-// `serve`: replaces this process (execv: same pid, stdio, signals) with the
-// executable `shearfoil-serve` next to this one, passing `argv` (the words
-// after "serve"). Returns only on failure (exit code 1, one line on stderr).
-int serve_command(char** argv);
+// `serve` and `worker`: replaces this process (execv: same pid, stdio,
+// signals) with the executable `shearfoil-serve` next to this one, passing
+// `mode` ("serve" or "worker") then `argv` (the words after it). Returns only
+// on failure (exit code 1, one line on stderr).
+int serve_command(const std::string& mode, char** argv);
 
 }  // namespace shearfoil::cli

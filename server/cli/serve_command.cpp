@@ -1,4 +1,4 @@
-// `shearfoil serve`: hands the process over to the HTTP service, which is the
+// `shearfoil serve` and `shearfoil worker`: hand the process over to the HTTP service, which is the
 // separate executable `shearfoil-serve` installed next to `shearfoil`. Keeping
 // cpp-httplib (and, through Debian's build of it, OpenSSL) out of `shearfoil`
 // means `shearfoil solve` neither maps nor relocates them at start-up. execv
@@ -18,7 +18,7 @@
 
 namespace shearfoil::cli {
 
-int serve_command(char** argv) {
+int serve_command(const std::string& mode, char** argv) {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) {
@@ -28,6 +28,7 @@ int serve_command(char** argv) {
   const std::string service = (self.parent_path() / "shearfoil-serve").string();
   std::vector<char*> args;
   args.push_back(const_cast<char*>(service.c_str()));
+  args.push_back(const_cast<char*>(mode.c_str()));
   for (char** a = argv; *a != nullptr; ++a) args.push_back(*a);
   args.push_back(nullptr);
   ::execv(service.c_str(), args.data());

@@ -152,7 +152,11 @@ void handle(const api_context& c, const Request& req, Response& res) {
   try {
     dispatch(c, req, res);
   } catch (const store_error& e) {
-    if (e.busy()) {
+    if (e.unavailable()) {
+      res.set_header("Retry-After", "2");
+      write_problem(res, {503, "database-unavailable", "Database unavailable",
+                          std::string("the job database cannot be reached; try again: ") + e.what()});
+    } else if (e.busy()) {
       res.set_header("Retry-After", "1");
       write_problem(res, {503, "database-busy", "Database busy",
                           std::string("the job database is locked; try again: ") + e.what()});

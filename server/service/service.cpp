@@ -81,52 +81,58 @@ service_app::~service_app() {
 }
 
 int service_app::start() {
-  lock_ = std::make_unique<file_lock>(config_.db_path);
-  // Bind before anything else runs: a server whose port is taken must stop
-  // before its workers claim a single job.
-  connection_limits limits;
-  limits.threads = config_.http_threads;
-  limits.request_seconds = config_.request_timeout_seconds;
-  limits.keep_alive_seconds = config_.keep_alive_seconds;
-  limits.max_per_client = config_.max_client_connections;
-  limits.max_connections = config_.max_connections;
-  limits.buffered_body = config_.max_body;
-  server_ = std::make_unique<guarded_server>(limits);
-  server_->set_keep_alive_timeout(config_.keep_alive_seconds);
-  server_->set_keep_alive_max_count(1000);
-  server_->set_read_timeout(5, 0);
-  server_->set_write_timeout(5, 0);
-  // The larger limit; http_api applies each route's own (jobs: max_body,
-  // wind fields: max_windfield_body) before reading a body.
-  server_->set_payload_max_length(std::max(config_.max_body, config_.max_windfield_body));
-  server_->set_tcp_nodelay(true);
-  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+  // One process per SQLite file; a PostgreSQL database is shared by design.
+  if (!is_postgres_location(config_.db_path)) lock_ = std::make_unique<file_lock>(config_.db_path);
+  if (config_.http) {
+    // Bind before anything else runs: a server whose port is taken must stop
+    // before its workers claim a single job.
+    connection_limits limits;
+    limits.threads = config_.http_threads;
+    limits.request_seconds = config_.request_timeout_seconds;
+    limits.keep_alive_seconds = config_.keep_alive_seconds;
+    limits.max_per_client = config_.max_client_connections;
+    limits.max_connections = config_.max_connections;
+    limits.buffered_body = config_.max_body;
+    server_ = std::make_unique<guarded_server>(limits);
+    server_->set_keep_alive_timeout(config_.keep_alive_seconds);
+    server_->set_keep_alive_max_count(1000);
+    server_->set_read_timeout(5, 0);
+    server_->set_write_timeout(5, 0);
+    // The larger limit; http_api applies each route's own (jobs: max_body,
+    // wind fields: max_windfield_body) before reading a body.
+    server_->set_payload_max_length(std::max(config_.max_body, config_.max_windfield_body));
+    server_->set_tcp_nodelay(true);
+    server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
 
-  // cpp-httplib 0.11 listens with a backlog of 5: a burst of new connections
-  // (32 clients starting at once) overflows it and a dropped SYN costs the
-  // client a 1 s retransmission. Linux lets a second listen() raise the
-  // backlog of the bound socket. (guarded_server binds it with SO_REUSEADDR
-  // only, never SO_REUSEPORT.)
-  if (config_.port == 0) {
-    port_ = server_->bind_to_any_port(config_.bind);
-  } else {
-    port_ = server_->bind_to_port(config_.bind, config_.port) ? config_.port : -1;
+    // cpp-httplib 0.11 listens with a backlog of 5: a burst of new connections
+    // (32 clients starting at once) overflows it and a dropped SYN costs the
+    // client a 1 s retransmission. Linux lets a second listen() raise the
+    // backlog of the bound socket. (guarded_server binds it with SO_REUSEADDR
+    // only, never SO_REUSEPORT.)
+    if (config_.port == 0) {
+      port_ = server_->bind_to_any_port(config_.bind);
+    } else {
+      port_ = server_->bind_to_port(config_.bind, config_.port) ? config_.port : -1;
+    }
+    if (port_ <= 0) {
+      std::string why = bind_failure_reason(config_.bind, config_.port);
+      if (why == std::strerror(EADDRINUSE)) why += " (is another server running on this port?)";
+      throw std::runtime_error("cannot listen on " + config_.bind + ":" + std::to_string(config_.port) +
+                               (why.empty() ? std::string() : ": " + why));
+    }
+    if (const int listen_fd = server_->listening_socket(); listen_fd >= 0) ::listen(listen_fd, 512);
   }
-  if (port_ <= 0) {
-    std::string why = bind_failure_reason(config_.bind, config_.port);
-    if (why == std::strerror(EADDRINUSE)) why += " (is another server running on this port?)";
-    throw std::runtime_error("cannot listen on " + config_.bind + ":" + std::to_string(config_.port) +
-                             (why.empty() ? std::string() : ": " + why));
-  }
-  if (const int listen_fd = server_->listening_socket(); listen_fd >= 0) ::listen(listen_fd, 512);
   store_options so;
   so.path = config_.db_path;
   so.busy_timeout_ms = config_.busy_timeout_ms;
   so.auto_checkpoint = false;  // the workers' supervisor checkpoints, off the commit path
-  store_ = std::make_unique<job_store>(so);
+  so.pool_size = config_.db_pool;
+  store_ = open_job_store(so);
   if (int n = store_->recover_abandoned(config_.max_attempts); n > 0)
     log_event(spdlog::level::warn, "requeued jobs left running by a previous process",
-              {{"jobs", n}, {"db", config_.db_path}});
+              {{"jobs", n}, {"db", redact_location(config_.db_path)}});
+  identity_ = process_identity();
+  metrics_.watch_processes(store_.get());
 
   worker_options wo;
   wo.count = std::min(config_.workers, max_workers);
@@ -134,12 +140,22 @@ int service_app::start() {
   wo.progress_interval_ms = static_cast<std::int64_t>(config_.progress_interval_seconds * 1000);
   wo.max_attempts = config_.max_attempts;
   wo.time_limit_seconds = config_.job_time_limit_seconds;
-  wo.owner_prefix = process_identity();
+  wo.owner_prefix = identity_;
   wo.solve = hooks_.solve;
   wo.checkpoint = true;
   workers_ = std::make_unique<worker_pool>(*store_, metrics_, wo);
   workers_->on_finished([this](std::int64_t id) { waiters_.notify(id); });
+  // Other processes' submissions, cancels and finished jobs (PostgreSQL
+  // LISTEN/NOTIFY): wake the workers, stop a running solve, answer ?wait=.
+  store_->subscribe({[this] { workers_->notify(); }, [this](std::int64_t id) { workers_->request_cancel(id); },
+                     [this](std::int64_t id) { waiters_.notify(id); },
+                     [](bool connected) {
+                       log_event(connected ? spdlog::level::info : spdlog::level::warn,
+                                 connected ? "job store notifications restored" : "job store notifications lost", {});
+                     }});
   workers_->start();
+  heartbeat_ = std::thread([this] { beat(); });
+  if (!config_.http) return 0;
 
   waiters_.set_limit(std::max(1, config_.http_threads / 4));
   install_api(*server_, api_context{config_, *store_, workers_.get(), metrics_, draining_, waiters_});
@@ -150,6 +166,30 @@ int service_app::start() {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   if (!server_->is_running()) throw std::runtime_error("HTTP server did not start");
   return port_;
+}
+
+void service_app::beat() {
+  char host[256] = "host";
+  gethostname(host, sizeof host - 1);
+  process_heartbeat self;
+  self.id = identity_;
+  self.role = !config_.http ? "worker" : config_.workers > 0 ? "api+worker" : "api";
+  self.host = host;
+  self.pid = static_cast<int>(getpid());
+  self.workers = std::min(config_.workers, max_workers);
+  self.started_ms = store_->now_ms();
+  std::unique_lock lock(beat_mutex_);
+  while (!beat_stop_) {
+    self.busy = workers_ ? workers_->busy() : 0;
+    lock.unlock();
+    try {
+      store_->heartbeat(self);
+    } catch (const std::exception& e) {
+      log_event(spdlog::level::debug, "heartbeat not written", {{"error", e.what()}});
+    }
+    lock.lock();
+    beat_cv_.wait_for(lock, std::chrono::milliseconds(heartbeat_interval_ms), [&] { return beat_stop_; });
+  }
 }
 
 bool service_app::shutdown() {
@@ -168,6 +208,19 @@ bool service_app::shutdown() {
     }
     in_time = workers_->join(t0 + seconds(0.9 * grace));
   }
+  if (heartbeat_.joinable()) {
+    {
+      std::lock_guard lock(beat_mutex_);
+      beat_stop_ = true;
+    }
+    beat_cv_.notify_all();
+    heartbeat_.join();
+    try {
+      store_->remove_heartbeat(identity_);
+    } catch (const std::exception&) {
+      // Its row goes stale and drops out of /metrics by itself.
+    }
+  }
   if (store_) {
     try {
       store_->checkpoint();
@@ -175,6 +228,7 @@ bool service_app::shutdown() {
       // SQLite checkpoints again when the last connection closes.
     }
   }
+  if (store_) store_->unsubscribe();  // its callbacks reach into the workers
   if (server_) {
     server_->stop();
     if (listener_.joinable()) listener_.join();
@@ -186,15 +240,16 @@ bool service_app::shutdown() {
 
 // ------------------------------------------------------------------ run_service
 
-int run_service(int argc, char** argv) {
+int run_service(int argc, char** argv, bool worker) {
   setup_logging();
-  auto parsed = parse_config(argc, argv, [](const char* name) { return std::getenv(name); });
+  const char* const command = worker ? "worker" : "serve";
+  auto parsed = parse_config(argc, argv, [](const char* name) { return std::getenv(name); }, worker);
   if (parsed.help) {
-    std::fputs(config_usage().c_str(), stdout);
+    std::fputs(config_usage(worker).c_str(), stdout);
     return 0;
   }
   if (!parsed.config) {
-    std::fprintf(stderr, "shearfoil serve: %s\n", parsed.error.c_str());
+    std::fprintf(stderr, "shearfoil %s: %s\n", command, parsed.error.c_str());
     return 2;
   }
   for (auto& w : parsed.warnings) log_event(spdlog::level::warn, w, {});
@@ -225,20 +280,24 @@ int run_service(int argc, char** argv) {
     port = app.start();
   } catch (const std::exception& e) {
     // One line on stderr (no JSON log line besides): the operator reads it.
-    std::fprintf(stderr, "shearfoil serve: %s\n", e.what());
+    std::fprintf(stderr, "shearfoil %s: %s\n", command, e.what());
     return 1;
   }
-  log_event(spdlog::level::info, "listening",
-            {{"bind", cfg.bind}, {"port", port}, {"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
-             {"db", cfg.db_path}, {"workers", cfg.workers}, {"http_threads", cfg.http_threads},
-             {"auth", !cfg.api_token.empty()}, {"grace_seconds", cfg.grace_seconds}});
+  if (worker)
+    log_event(spdlog::level::info, "working",
+              {{"db", redact_location(cfg.db_path)}, {"workers", cfg.workers}, {"grace_seconds", cfg.grace_seconds}});
+  else
+    log_event(spdlog::level::info, "listening",
+              {{"bind", cfg.bind}, {"port", port}, {"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
+               {"db", redact_location(cfg.db_path)}, {"workers", cfg.workers}, {"http_threads", cfg.http_threads},
+               {"auth", !cfg.api_token.empty()}, {"grace_seconds", cfg.grace_seconds}});
 
   int signal_number = 0;
   while (signal_number == 0) {
     timespec tick{0, 250 * 1000 * 1000};
     int sig = sigtimedwait(&stop_signals, nullptr, &tick);
     if (sig == SIGTERM || sig == SIGINT) signal_number = sig;
-    else if (!app.listening()) {
+    else if (!worker && !app.listening()) {
       log_event(spdlog::level::critical, "HTTP server stopped unexpectedly", {});
       return 1;
     }

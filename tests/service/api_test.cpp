@@ -607,6 +607,7 @@ TEST(Api, LongPollReturnsWhenTheJobFinishes) {
 }
 
 TEST(Api, DatabaseLockedAnswers503WithRetryAfter) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   test_server s([](service_config& c) { c.workers = 0; c.busy_timeout_ms = 100; }, &dir);
   auto c = s.client();
@@ -625,6 +626,7 @@ TEST(Api, DatabaseLockedAnswers503WithRetryAfter) {
 }
 
 TEST(Api, TheWalIsCheckpointedInTheBackground) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   test_server s([](service_config& c) { c.workers = 2; }, &dir);
   auto c = s.client();
@@ -646,6 +648,7 @@ TEST(Api, TheWalIsCheckpointedInTheBackground) {
 }
 
 TEST(Api, OneServerPerDatabaseFile) {
+  SKIP_UNLESS_SQLITE();
   temp_dir dir;
   test_server first([](service_config& c) { c.workers = 0; }, &dir);
   service_config cfg = first.config();
