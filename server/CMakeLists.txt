@@ -31,10 +31,12 @@ add_library(shearfoil_contract STATIC
   contract/case_json.cpp
   contract/cost_model.cpp
   contract/dat_file.cpp
+  contract/shape_dat.cpp
   contract/result_json.cpp
   contract/run_case.cpp
   contract/schema_check.cpp
   contract/wind_field.cpp
+  contract/viscous_json.cpp
   "${SHEARFOIL_ASSETS_CPP}")
 target_include_directories(shearfoil_contract PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(shearfoil_contract SYSTEM PRIVATE "${SHEARFOIL_VALIJSON_DIR}")

@@ -5,7 +5,7 @@
 //   --bind ADDR      SHEARFOIL_BIND         127.0.0.1 (the container uses 0.0.0.0)
 //   --db PATH|URI    SHEARFOIL_DB           ./shearfoil.db; a SQLite file, or a
 //                                           postgresql:// URI (libpq's syntax)
-//   --workers N      SHEARFOIL_WORKERS      2; solver threads, capped at 2 (0: none,
+//   --workers N      SHEARFOIL_WORKERS      2; solver threads, 0..2 (else an error; 0: none,
 //                                           an API-only server on PostgreSQL)
 //   --db-pool N      SHEARFOIL_DB_POOL      8; PostgreSQL connections at most
 //   --lease SECONDS  SHEARFOIL_LEASE        30; how long a claimed job stays with a

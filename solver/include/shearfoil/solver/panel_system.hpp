@@ -35,6 +35,11 @@ class panel_system {
   // Source strengths for onset velocities v0 at the control points (eq. 2.20),
   // with the Kutta-compatible split of split_sources().
   Eigen::VectorXd solve_sources(const std::vector<vec2>& v0) const;
+  // Source strengths whose normal velocity at the control points is vn (a
+  // transpiration velocity, outward positive; the viscous displacement
+  // effect): the source matrix with right-hand side vn. Added to
+  // solve_sources(v0) it makes V . n = vn on the surface.
+  Eigen::VectorXd solve_transpiration_sources(const Eigen::VectorXd& vn) const;
   // The same, and the uniform onset speed `shift` (along e_n, normal to the
   // zero-lift line) moved from the vortex to the source system so that the
   // source-only flow of a non-uniform onset leaves the trailing edge with equal
