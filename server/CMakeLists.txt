@@ -46,6 +46,13 @@ target_compile_definitions(shearfoil_contract PRIVATE SHEARFOIL_VERSION="${PROJE
 # The HTTP routes are one file per resource (api_*.cpp) around the route table
 # of http_api.cpp.
 find_package(Threads REQUIRED)
+# Cp tables and CSV from a result document: plain JSON and text, shared by the
+# service's routes and `shearfoil solve --cp-csv` (which must not pull in the
+# HTTP stack).
+add_library(shearfoil_cp_output STATIC service/cp_output.cpp)
+target_include_directories(shearfoil_cp_output PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(shearfoil_cp_output PUBLIC nlohmann_json::nlohmann_json)
+
 add_library(shearfoil_service STATIC
   service/api_jobs.cpp
   service/api_operations.cpp
@@ -56,7 +63,6 @@ add_library(shearfoil_service STATIC
   service/browser_guard.cpp
   service/config.cpp
   service/connections.cpp
-  service/cp_output.cpp
   service/http_api.cpp
   service/job_store.cpp
   service/job_store_postgres.cpp
@@ -70,7 +76,7 @@ add_library(shearfoil_service STATIC
   service/svg_plot.cpp
   service/workers.cpp)
 target_include_directories(shearfoil_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(shearfoil_service PUBLIC shearfoil_contract SQLite::SQLite3
+target_link_libraries(shearfoil_service PUBLIC shearfoil_contract shearfoil_cp_output SQLite::SQLite3
                       spdlog::spdlog PkgConfig::HTTPLIB PkgConfig::LIBPQ Threads::Threads)
 
 # The executable: main.cpp dispatches to one file per subcommand (cli/). It
@@ -90,6 +96,6 @@ add_executable(shearfoil
   cli/serve_command.cpp
   cli/solve_command.cpp
   cli/wind_field_command.cpp)
-target_link_libraries(shearfoil PRIVATE shearfoil_contract)
+target_link_libraries(shearfoil PRIVATE shearfoil_contract shearfoil_cp_output)
 add_dependencies(shearfoil shearfoil_serve)
 target_compile_definitions(shearfoil PRIVATE SHEARFOIL_VERSION="${PROJECT_VERSION}")
