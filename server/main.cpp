@@ -11,7 +11,6 @@
 
 #include "cli/cli.hpp"
 #include "contract/result_json.hpp"
-#include "service/service.hpp"
 
 namespace {
 
@@ -64,10 +63,10 @@ int main(int argc, char** argv) {
     if (command == "solve") return cli::solve_command(args);
     if (command == "schema") return cli::schema_command(args);
     if (command == "windfield") return cli::wind_field_command(args);
-    // The service takes the arguments that follow the word "serve".
-    if (command == "serve") return shearfoil::server::run_service(argc - 2, argv + 2);
-    // Solver threads on a shared PostgreSQL job store, no HTTP side.
-    if (command == "worker") return shearfoil::server::run_service(argc - 2, argv + 2, true);
+    // The service (its own executable, shearfoil-serve) takes the words that
+    // follow "serve"; "worker" runs its solver threads on a shared PostgreSQL
+    // job store, no HTTP side.
+    if (command == "serve" || command == "worker") return cli::serve_command(command, argv + 2);
   } catch (const std::exception& e) {
     error_line(std::string("internal error: ") + e.what());
     return 1;
