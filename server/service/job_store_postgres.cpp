@@ -627,15 +627,15 @@ bool postgres_job_store::release(std::int64_t id, std::string_view owner, int ma
       // The attempt counts; a job that used its last one fails for good.
       auto f = c.run(
           "UPDATE jobs SET "
-          "  status = CASE WHEN attempts >= $4 THEN 'failed' ELSE 'queued' END, "
-          "  error = CASE WHEN attempts >= $4 THEN 'interrupted by a server shutdown in each of its ' || "
-          "    attempts || ' attempts' ELSE NULL END, "
-          "  finished_ms = CASE WHEN attempts >= $4 THEN $3 ELSE NULL END, "
-          "  started_ms = CASE WHEN attempts >= $4 THEN started_ms ELSE NULL END, "
-          "  updated_ms = $3, lease_owner = NULL, lease_expires_ms = NULL, "
+          "  status = CASE WHEN attempts >= $4::int THEN 'failed' ELSE 'queued' END, "
+          "  error = CASE WHEN attempts >= $4::int THEN 'interrupted by a server shutdown in each of its ' || "
+          "    attempts::text || ' attempts' ELSE NULL END, "
+          "  finished_ms = CASE WHEN attempts >= $4::int THEN $3::bigint ELSE NULL END, "
+          "  started_ms = CASE WHEN attempts >= $4::int THEN started_ms ELSE NULL END, "
+          "  updated_ms = $3::bigint, lease_owner = NULL, lease_expires_ms = NULL, "
           "  progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
           "  progress_total = NULL, progress_unit = NULL "
-          "WHERE id = $1 AND status = 'running' AND lease_owner = $2",
+          "WHERE id = $1::bigint AND status = 'running' AND lease_owner = $2",
           pg::params().add(id).add(owner).add(now).add(max_attempts));
       if (f.affected() != 1) return false;
       c.run("SELECT pg_notify('shearfoil_work', '')");

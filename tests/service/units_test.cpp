@@ -57,7 +57,8 @@ TEST(Config, EnvironmentThenFlagsWhichWin) {
   EXPECT_EQ(r.config->api_token, "s3cret");
 }
 
-// One rule, the one --help and the README state: 1 or 2 workers.
+// One rule, the one --help and the README state: 1 or 2 workers (0, an
+// API-only server, only on a PostgreSQL store where worker processes run).
 TEST(Config, WorkersAreOneOrTwo) {
   for (const char* ok : {"1", "2"}) {
     auto r = parse({"--workers", ok});
@@ -65,14 +66,17 @@ TEST(Config, WorkersAreOneOrTwo) {
     EXPECT_EQ(r.config->workers, std::stoi(ok));
     EXPECT_TRUE(r.warnings.empty());
   }
-  for (const char* bad : {"0", "3", "8", "1024"}) {
+  for (const char* bad : {"3", "8", "1024"}) {
     auto r = parse({"--workers", bad});
     EXPECT_FALSE(r.config) << bad;
-    EXPECT_EQ(r.error, std::string("--workers/SHEARFOIL_WORKERS: must be an integer 1..2, got '") + bad + "'");
+    EXPECT_EQ(r.error, std::string("--workers/SHEARFOIL_WORKERS: must be an integer 0..2, got '") + bad + "'");
   }
+  auto zero = parse({"--workers", "0"});
+  EXPECT_FALSE(zero.config);
+  EXPECT_NE(zero.error.find("0 needs a postgresql:// --db"), std::string::npos) << zero.error;
   auto env = parse({}, {{"SHEARFOIL_WORKERS", "3"}});
   EXPECT_FALSE(env.config);
-  EXPECT_NE(env.error.find("1..2"), std::string::npos) << env.error;
+  EXPECT_NE(env.error.find("0..2"), std::string::npos) << env.error;
 }
 
 TEST(Config, BadValuesNameTheFlag) {

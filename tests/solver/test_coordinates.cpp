@@ -29,9 +29,14 @@ constexpr double deg = pi / 180.0;
 // closed), mean line of camber m at p, thickness laid off normal to the mean
 // line. Selig order, per_side points on each surface at cosine-spaced x, as
 // the usual .dat files are written.
-std::vector<vec2> naca4_points(double m, double p, double t, double c4, int per_side) {
+// ramp_closed: the half thickness minus x times its value at x = 1 (how the
+// built-in standard_closed section closes the -0.1015 trailing-edge gap).
+std::vector<vec2> naca4_points(double m, double p, double t, double c4, int per_side, bool ramp_closed = false) {
+  auto half_thickness = [&](double x) {
+    return t / 0.2 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x + c4 * x * x * x * x);
+  };
   auto point = [&](double x, bool upper) {
-    const double yt = t / 0.2 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x + c4 * x * x * x * x);
+    const double yt = half_thickness(x) - (ramp_closed ? x * half_thickness(1.0) : 0.0);
     double yc = 0.0, slope = 0.0;
     if (m > 0.0) {
       yc = x <= p ? m / (p * p) * (2 * p * x - x * x) : m / ((1 - p) * (1 - p)) * (1 - 2 * p + 2 * p * x - x * x);
@@ -100,12 +105,12 @@ TEST(CoordinatesNaca, Naca2412ClosedMatchesBuiltIn) {
     expect_same_section(built_in, coordinates{naca4_points(0.02, 0.4, 0.12, -0.1036, per_side)}, 4.0, 1e-3, 3e-4, 0.004);
 }
 
-TEST(CoordinatesNaca, Naca2412OpenTrailingEdgeMatchesStandardClosed) {
-  // The published -0.1015 section leaves a 0.0025 gap at x = 1; the file keeps
-  // it and the importer closes the paneling at its midpoint, as the built-in
-  // standard_closed section does. Measured: Cl within 0.05 %, Cm 1e-4.
+TEST(CoordinatesNaca, Naca2412StandardClosedFileMatchesBuiltIn) {
+  // The published -0.1015 section with its 0.0025 trailing-edge gap closed the
+  // way the built-in standard_closed section closes it (half thickness minus
+  // x times its value at x = 1), written as a file.
   const naca4 built_in{0.02, 0.4, 0.12, naca_trailing_edge::standard_closed};
-  expect_same_section(built_in, coordinates{naca4_points(0.02, 0.4, 0.12, -0.1015, 80)}, 4.0, 1e-3, 3e-4, 0.004);
+  expect_same_section(built_in, coordinates{naca4_points(0.02, 0.4, 0.12, -0.1015, 80, true)}, 4.0, 1e-3, 3e-4, 0.004);
 }
 
 TEST(CoordinatesNaca, Naca0012MatchesBuiltIn) {

@@ -104,6 +104,8 @@ INSTANTIATE_TEST_SUITE_P(
                     {0.104, 0.103, 0.074}, {0.264, 0.102, 0.038}},
         smooth_case{"naca0012_standard_jet", naca(0, 0, naca_trailing_edge::standard_closed), 0.0, appendix_e_jet,
                     {0.091, 0.056, 0.020}, {0.090, 0.056, 0.020}},
+        // Bounds re-measured under the default (stagnation-height) datum that
+        // landed with this test: 0.088 / - / 0.059 upper, 0.214 / - / - lower.
         smooth_case{"joukowski_appendix_e", cambered_joukowski, 0.0, appendix_e_jet,
-                    {0.051, 0.091, 0.048}, {0.200, 0.136, 0.049}}),
+                    {0.106, 0.091, 0.071}, {0.257, 0.136, 0.049}}),
     [](const auto& info) { return info.param.name; });

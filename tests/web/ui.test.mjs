@@ -102,8 +102,10 @@ before(async () => {
   work_dir = fs.mkdtempSync(path.join(os.tmpdir(), 'shearfoil-web-'));
   const port = await free_port();
   base_url = `http://127.0.0.1:${port}`;
+  // --max-job-cost: the 2000-station flight below is over the default budget
+  // on purpose (a long sweep to cancel).
   server = spawn(binary, ['serve', '--port', String(port), '--bind', '127.0.0.1',
-    '--db', path.join(work_dir, 'jobs.db')], { stdio: ['ignore', 'pipe', 'pipe'] });
+    '--db', path.join(work_dir, 'jobs.db'), '--max-job-cost', '100000'], { stdio: ['ignore', 'pipe', 'pipe'] });
   const keep = (chunk) => { server_log = (server_log + chunk.toString()).slice(-20000); };
   server.stdout.on('data', keep);
   server.stderr.on('data', keep);
