@@ -173,14 +173,28 @@ double job_budget(const api_context& c) {
   return c.config.max_job_cost > 0 ? c.config.max_job_cost : contract::default_max_job_cost;
 }
 
+// What every submission reads before its case: the JSON body, the ?priority=
+// query and the Idempotency-Key header; nullopt when one of them was already
+// answered with a problem.
+struct submission {
+  nlohmann::json doc;
+  std::optional<int> priority;
+  std::optional<std::string> key;
+};
+std::optional<submission> read_submission(const httplib::Request& req, httplib::Response& res) {
+  auto doc = parse_body(req, res);
+  if (!doc) return std::nullopt;
+  submission out{std::move(*doc), std::nullopt, std::nullopt};
+  if (!query_priority(req, res, out.priority) || !idempotency_key(req, res, out.key)) return std::nullopt;
+  return out;
+}
+
 void submit_one(const route_call& call) {
   const auto& [c, req, res, _] = call;
-  auto doc = parse_body(req, res);
-  if (!doc) return;
-  std::optional<int> priority;
-  if (!query_priority(req, res, priority)) return;
-  std::optional<std::string> key;
-  if (!idempotency_key(req, res, key)) return;
+  auto sub = read_submission(req, res);
+  if (!sub) return;
+  auto& [doc_value, priority, key] = *sub;
+  nlohmann::json* doc = &doc_value;
   apply_query_priority(*doc, priority);
   const std::string digest = request_digest("job\n" + doc->dump());
 
@@ -207,12 +221,10 @@ void submit_one(const route_call& call) {
 
 void submit_batch(const route_call& call) {
   const auto& [c, req, res, _] = call;
-  auto doc = parse_body(req, res);
-  if (!doc) return;
-  std::optional<int> priority;
-  if (!query_priority(req, res, priority)) return;
-  std::optional<std::string> key;
-  if (!idempotency_key(req, res, key)) return;
+  auto sub = read_submission(req, res);
+  if (!sub) return;
+  auto& [doc_value, priority, key] = *sub;
+  nlohmann::json* doc = &doc_value;
   if (doc->is_array())
     for (auto& item : *doc) apply_query_priority(item, priority);
   const std::string digest = request_digest("batch\n" + doc->dump());
