@@ -360,7 +360,9 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
     const auto give_up = steady::now() + std::chrono::seconds(20);
     while (sql1(uri, "SELECT status FROM jobs WHERE id = " + id) != "running" && steady::now() < give_up)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // well inside the solve
+    // Cancel at once: on an idle machine the iteration (Anderson mixing) can reach
+    // its tolerance within 300 ms, and the job then succeeds before the cancel.
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto t0 = steady::now();
     auto r = c.Post(("/v1/jobs/" + id + "/cancel").c_str());
     ASSERT_TRUE(r);
