@@ -11,6 +11,7 @@
 #include <cstring>
 #include <map>
 #include <span>
+#include <strings.h>
 
 #include "contract/cost_model.hpp"
 #include "service/api_support.hpp"
@@ -60,6 +61,17 @@ void apply_query_priority(nlohmann::json& doc, const std::optional<int>& priorit
 int priority_of(const nlohmann::json& normalized) {
   auto it = normalized.find("priority");
   return it != normalized.end() && it->is_number_integer() ? it->get<int>() : 0;
+}
+
+// Who is submitting, for the fair queue (new_job::client): the bearer token
+// the request carried (a short digest of it: the database does not need the
+// secret), else the client's address. Behind one shared --api-token every
+// holder of it is one client.
+std::string client_of(const httplib::Request& req) {
+  const std::string header = req.get_header_value("Authorization");
+  if (header.size() > 7 && strncasecmp(header.c_str(), "bearer ", 7) == 0)
+    return "token:" + request_digest(std::string_view(header).substr(7)).substr(0, 8);
+  return "addr:" + req.remote_addr;
 }
 
 new_job job_of(const parsed_case& parsed) {
@@ -210,7 +222,8 @@ void submit_one(const route_call& call) {
     validation_problem(res, over, "the case");
     return;
   }
-  const new_job job = job_of(parsed);
+  new_job job = job_of(parsed);
+  job.client = client_of(req);
   std::optional<idempotency> idem;
   if (key) idem = idempotency{*key, digest};
   auto out = c.store.submit(std::span<const new_job>(&job, 1), idem);
@@ -256,6 +269,7 @@ void submit_batch(const route_call& call) {
     if (errors.size() > 1000) break;  // enough to report (the first 100 are listed)
     if (errors.empty()) {
       jobs.push_back(job_of(parsed));
+      jobs.back().client = client_of(req);
       const std::size_t size = remembered_size(jobs.back(), fields.bytes);
       costs.push_back(size);
       if (kept + 8 * size <= max_kept_parsed_bytes) {

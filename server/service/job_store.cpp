@@ -32,6 +32,32 @@ std::int64_t job_store::now_ms() const {
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
 }
 
+completed_and_claimed job_store::complete_and_claim(std::int64_t id, std::string_view owner,
+                                                    const std::string& result_json, const result_summary& summary,
+                                                    double solve_ms, bool claim_next, std::int64_t lease_ms) {
+  completed_and_claimed out;
+  out.completed = complete(id, owner, result_json, summary, solve_ms);
+  if (claim_next) out.next = claim(owner, lease_ms);
+  return out;
+}
+
+std::vector<std::int64_t> fair_tags(
+    std::span<const new_job> jobs,
+    const std::function<std::vector<std::int64_t>(const std::vector<fair_key>& keys)>& first_tag) {
+  std::vector<fair_key> keys;
+  std::vector<std::size_t> key_of(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    std::size_t k = 0;
+    while (k < keys.size() && !(keys[k].client == jobs[i].client && keys[k].priority == jobs[i].priority)) ++k;
+    if (k == keys.size()) keys.push_back({jobs[i].client, jobs[i].priority});
+    key_of[i] = k;
+  }
+  std::vector<std::int64_t> next = keys.empty() ? std::vector<std::int64_t>{} : first_tag(keys);
+  std::vector<std::int64_t> tags(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) tags[i] = next.at(key_of[i])++;
+  return tags;
+}
+
 bool is_postgres_location(std::string_view location) {
   return location.starts_with("postgresql://") || location.starts_with("postgres://");
 }

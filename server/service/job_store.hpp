@@ -117,6 +117,11 @@ struct new_job {
   int priority = 0;       // higher runs first; ties run oldest first
   std::string name;       // the case's "name", shown in listings
   std::string kind = {};  // the case's kind (see job_record::kind)
+  // Who submitted it, for the fair queue: "token:<digest>" or "addr:<address>"
+  // (empty: one anonymous client). Within a priority, claims take clients in
+  // turn (see job_store::submit), so one client's big batch cannot starve
+  // another client's single job.
+  std::string client = {};
 };
 
 // Idempotency-Key of a submission and a digest of the request it came with.
@@ -134,6 +139,14 @@ struct claimed_job {
   std::int64_t id = 0;
   std::string case_json;
   int attempts = 0;
+};
+
+// What complete_and_claim did: whether the completion counted (false: the
+// owner no longer held the lease, nothing was written) and the next job
+// claimed for the same owner, if any was queued (and one was asked for).
+struct completed_and_claimed {
+  bool completed = false;
+  std::optional<claimed_job> next;
 };
 
 struct job_page {
@@ -222,17 +235,37 @@ class job_store {
   job_store(const job_store&) = delete;
   job_store& operator=(const job_store&) = delete;
 
-  // Inserts the jobs in one transaction (all or none). With a key: a key seen
+  // Inserts the jobs in one transaction (all or none), as one multi-row
+  // statement per batch (chunks of a few hundred rows on SQLite, whose
+  // statements take at most 32766 parameters). With a key: a key seen
   // before with the same request_hash replays its jobs, with a different hash
   // is a conflict; otherwise the key is recorded with the new jobs. Two
   // processes submitting the same new key at once: one creates, the other
   // replays (or conflicts).
+  //
+  // Fair queue: each job gets a fair tag; claims order by priority (highest
+  // first), then fair tag, then id. A client's jobs of one priority get
+  // consecutive tags starting after the largest tag of that client's jobs
+  // still queued at that priority, but never below the smallest tag queued
+  // at that priority (the queue's head, its "virtual time"). So clients with
+  // queued work are served in turn, one job each, and a client arriving at a
+  // long queue starts at its head: its first job is claimed within a few
+  // claims however many jobs others have queued.
   virtual submit_outcome submit(std::span<const new_job> jobs, const std::optional<idempotency>& key) = 0;
 
   // Claims the highest-priority oldest queued job for `owner`, leasing it for
   // lease_ms, and counts an attempt. One short transaction; concurrent claims
   // by any number of processes never return the same job.
   virtual std::optional<claimed_job> claim(std::string_view owner, std::int64_t lease_ms) = 0;
+
+  // complete(id, ...) and then, in the same transaction (PostgreSQL: the same
+  // statement, one round trip), claim(owner, lease_ms) when claim_next; a
+  // worker that keeps finding work needs one round trip per job. The
+  // completion is written only under the lease, as complete() does; the
+  // claim happens either way.
+  virtual completed_and_claimed complete_and_claim(std::int64_t id, std::string_view owner,
+                                                   const std::string& result_json, const result_summary& summary,
+                                                   double solve_ms, bool claim_next, std::int64_t lease_ms);
 
   // The following act only while `owner` holds the job's lease (status running,
   // lease_owner = owner); they return false when it does not (the job was

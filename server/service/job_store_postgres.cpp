@@ -123,6 +123,14 @@ CREATE TABLE processes (
   seen_ms    bigint  NOT NULL
 );
 )sql",
+    // 2: the fair queue (job_store::submit): who submitted each job and its
+    // fair tag; claims order by (priority DESC, fair_tag, id).
+    R"sql(
+ALTER TABLE jobs ADD COLUMN client text NOT NULL DEFAULT '', ADD COLUMN fair_tag bigint NOT NULL DEFAULT 0;
+DROP INDEX jobs_queue;
+CREATE INDEX jobs_fair_queue ON jobs (priority DESC, fair_tag, id) WHERE status = 'queued';
+CREATE INDEX jobs_client_queue ON jobs (client, priority, fair_tag) WHERE status = 'queued';
+)sql",
 };
 constexpr int schema_version = static_cast<int>(std::size(migrations));
 
@@ -250,6 +258,9 @@ class postgres_job_store final : public job_store {
   bool record_sweep_progress(std::int64_t id, std::string_view owner, const sweep_progress& progress) override;
   bool complete(std::int64_t id, std::string_view owner, const std::string& result_json,
                 const result_summary& summary, double solve_ms) override;
+  completed_and_claimed complete_and_claim(std::int64_t id, std::string_view owner, const std::string& result_json,
+                                           const result_summary& summary, double solve_ms, bool claim_next,
+                                           std::int64_t lease_ms) override;
   bool fail(std::int64_t id, std::string_view owner, const std::string& error) override;
   bool finish_canceled(std::int64_t id, std::string_view owner, const std::optional<std::string>& partial_result,
                        const result_summary& summary) override;
@@ -291,6 +302,7 @@ class postgres_job_store final : public job_store {
                           const std::string& result_json, const result_summary& m, std::optional<double> solve_ms);
   void migrate();
   void listen_loop();
+  std::vector<std::int64_t> insert_jobs(pg::connection& c, std::span<const new_job> jobs, std::int64_t now);
 
   std::mutex pool_mutex_;
   std::condition_variable pool_cv_;
@@ -469,6 +481,64 @@ void postgres_job_store::migrate() {
 
 // ------------------------------------------------------------------ submission
 
+// The rows of a batch in one INSERT (each column one array parameter), after
+// one query for the fair tags' starting points; ids in request order. The
+// identity values follow the ORDER BY of the SELECT, so sorting the returned
+// ids gives request order.
+std::vector<std::int64_t> postgres_job_store::insert_jobs(pg::connection& c, std::span<const new_job> jobs,
+                                                          std::int64_t now) {
+  const auto tags = fair_tags(jobs, [&](const std::vector<fair_key>& keys) {
+    std::vector<std::optional<std::string>> clients;
+    std::vector<std::int64_t> priorities;
+    for (auto& k : keys) {
+      clients.emplace_back(k.client);
+      priorities.push_back(k.priority);
+    }
+    auto r = c.run(
+        "SELECT greatest("
+        "  coalesce((SELECT min(fair_tag) FROM jobs WHERE status = 'queued' AND priority = k.p), 0), "
+        "  coalesce((SELECT max(fair_tag) + 1 FROM jobs WHERE status = 'queued' AND client = k.c "
+        "            AND priority = k.p), 0)) "
+        "FROM unnest($1::text[], $2::int[]) WITH ORDINALITY AS k(c, p, ord) ORDER BY k.ord",
+        pg::params().add(pg::text_array(clients)).add(pg::int_array(priorities)));
+    std::vector<std::int64_t> first;
+    for (int i = 0; i < r.rows(); ++i) first.push_back(r.i64(i, 0));
+    return first;
+  });
+  std::vector<std::int64_t> priorities;
+  std::vector<std::optional<std::string>> cases, names, kinds, clients;
+  for (auto& j : jobs) {
+    priorities.push_back(j.priority);
+    cases.emplace_back(j.case_json);
+    names.push_back(j.name.empty() ? std::nullopt : std::optional<std::string>(j.name));
+    kinds.push_back(j.kind.empty() ? std::nullopt : std::optional<std::string>(j.kind));
+    clients.emplace_back(j.client);
+  }
+  auto r = c.run(
+      "WITH ins AS (INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json, name, kind, client, "
+      "  fair_tag) "
+      "  SELECT 'queued', t.priority, $1, $1, t.case_json, t.name, t.kind, t.client, t.fair_tag "
+      "  FROM unnest($2::int[], $3::text[], $4::text[], $5::text[], $6::text[], $7::bigint[]) "
+      "       WITH ORDINALITY AS t(priority, case_json, name, kind, client, fair_tag, ord) "
+      "  ORDER BY t.ord RETURNING id) "
+      "SELECT id FROM ins ORDER BY id",
+      pg::params()
+          .add(now)
+          .add(pg::int_array(priorities))
+          .add(pg::text_array(cases))
+          .add(pg::text_array(names))
+          .add(pg::text_array(kinds))
+          .add(pg::text_array(clients))
+          .add(pg::int_array(tags)));
+  if (r.rows() != static_cast<int>(jobs.size()))
+    throw store_error(store_error::kind::other, "submit: inserted " + std::to_string(r.rows()) + " of " +
+                                                    std::to_string(jobs.size()) + " jobs");
+  std::vector<std::int64_t> ids;
+  ids.reserve(jobs.size());
+  for (int i = 0; i < r.rows(); ++i) ids.push_back(r.i64(i, 0));
+  return ids;
+}
+
 submit_outcome postgres_job_store::submit(std::span<const new_job> jobs, const std::optional<idempotency>& key) {
   const auto now = now_ms();
   auto replay = [&](const pg::result& q) {
@@ -485,19 +555,7 @@ submit_outcome postgres_job_store::submit(std::span<const new_job> jobs, const s
         if (q.rows()) return replay(q);
       }
       submit_outcome out;
-      for (auto& j : jobs) {
-        pg::params p;
-        p.add(j.priority).add(now).add(j.case_json);
-        if (j.name.empty()) p.add_null();
-        else p.add(j.name);
-        if (j.kind.empty()) p.add_null();
-        else p.add(j.kind);
-        auto r = c.run(
-            "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json, name, kind) "
-            "VALUES ('queued', $1, $2, $2, $3, $4, $5) RETURNING id",
-            p);
-        out.ids.push_back(r.i64(0, 0));
-      }
+      if (!jobs.empty()) out.ids = insert_jobs(c, jobs, now);
       if (key) {
         // Another process may be inserting the same key right now: the one
         // whose row lands second rolls back and replays the first.
@@ -528,7 +586,7 @@ std::optional<claimed_job> postgres_job_store::claim(std::string_view owner, std
                   "progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
                   "progress_total = NULL, progress_unit = NULL "
                   "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' "
-                  "            ORDER BY priority DESC, id LIMIT 1 FOR UPDATE SKIP LOCKED) "
+                  "            ORDER BY priority DESC, fair_tag, id LIMIT 1 FOR UPDATE SKIP LOCKED) "
                   "RETURNING id, case_json, attempts",
                   pg::params().add(owner).add(now + lease_ms).add(now));
   if (r.rows() == 0) return std::nullopt;
@@ -595,6 +653,52 @@ bool postgres_job_store::finish_with_result(std::string_view operation, std::int
 bool postgres_job_store::complete(std::int64_t id, std::string_view owner, const std::string& result_json,
                                   const result_summary& m, double solve_ms) {
   return finish_with_result("complete", id, owner, "succeeded", result_json, m, solve_ms);
+}
+
+// The completion of finish_with_result and the claim of claim() in one
+// statement: one round trip and one commit per job while the queue has work.
+// The claim's subquery only sees queued rows, so it never meets the row
+// being completed.
+completed_and_claimed postgres_job_store::complete_and_claim(std::int64_t id, std::string_view owner,
+                                                             const std::string& result_json,
+                                                             const result_summary& m, double solve_ms,
+                                                             bool claim_next, std::int64_t lease_ms) {
+  const auto now = now_ms();
+  pg::params p;
+  p.add(id).add(owner).add(now);
+  if (m.sweep) {
+    p.add_null().add_null().add_null().add_null();
+  } else {
+    p.add(m.cl).add(m.cd).add(m.cm_le).add(m.cm_c4);
+  }
+  p.add(m.converged);
+  if (m.sweep) p.add_null();
+  else p.add(m.iterations);
+  p.add(solve_ms);
+  if (m.sweep) p.add(m.rows).add(m.failed_rows);
+  else p.add_null().add_null();
+  p.add(result_json).add(now + lease_ms).add(claim_next);
+  auto r = single("complete",
+                  "WITH u AS (UPDATE jobs SET status = 'succeeded', finished_ms = $3, updated_ms = $3, "
+                  "  lease_owner = NULL, lease_expires_ms = NULL, cl = $4, cd = $5, cm_le = $6, cm_c4 = $7, "
+                  "  converged = $8, iterations = $9, solve_ms = $10, error = NULL, rows = $11, failed_rows = $12 "
+                  "  WHERE id = $1 AND status = 'running' AND lease_owner = $2 RETURNING id), "
+                  "r AS (INSERT INTO results (job_id, result_json) SELECT id, $13 FROM u RETURNING job_id), "
+                  "d AS (SELECT pg_notify('shearfoil_done', job_id::text) FROM r), "
+                  "c AS (UPDATE jobs SET status = 'running', lease_owner = $2, lease_expires_ms = $14, "
+                  "  started_ms = $3, updated_ms = $3, attempts = attempts + 1, "
+                  "  progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
+                  "  progress_total = NULL, progress_unit = NULL "
+                  "  WHERE id = (SELECT id FROM jobs WHERE status = 'queued' AND $15::boolean "
+                  "    ORDER BY priority DESC, fair_tag, id LIMIT 1 FOR UPDATE SKIP LOCKED) "
+                  "  RETURNING id, case_json, attempts) "
+                  "SELECT (SELECT count(*) FROM d), c.id, c.case_json, c.attempts FROM (SELECT 1) one "
+                  "LEFT JOIN c ON true",
+                  p);
+  completed_and_claimed out;
+  out.completed = r.rows() == 1 && r.i64(0, 0) == 1;
+  if (r.rows() == 1 && !r.is_null(0, 1)) out.next = claimed_job{r.i64(0, 1), r.text(0, 2), r.i32(0, 3)};
+  return out;
 }
 
 bool postgres_job_store::fail(std::int64_t id, std::string_view owner, const std::string& error) {

@@ -10,7 +10,9 @@
 // report a full disk for real, for tests.
 //
 // Schema versions (PRAGMA user_version): 1 = jobs, results, idempotency, meta;
-// 2 = jobs.kind, sweep rows and progress columns, the windfields table.
+// 2 = jobs.kind, sweep rows and progress columns, the windfields table;
+// 3 = the fair queue: jobs.client and jobs.fair_tag, the claim index
+// jobs_fair_queue (priority DESC, fair_tag, id) replacing jobs_queue.
 // Opening an older file upgrades it in place in the opening transaction; a
 // newer one is refused.
 //
@@ -39,7 +41,8 @@ namespace {
 
 // 1: jobs, results, idempotency, meta. 2: jobs.kind and the sweep columns
 // (rows, failed_rows, progress_done/total/unit), the windfields table.
-constexpr int schema_version = 2;
+// 3: jobs.client and jobs.fair_tag (the fair queue, job_store::submit).
+constexpr int schema_version = 3;
 
 const char* const schema_sql = R"sql(
 CREATE TABLE IF NOT EXISTS jobs (
@@ -66,9 +69,10 @@ CREATE TABLE IF NOT EXISTS jobs (
   progress_done      INTEGER,
   progress_total     INTEGER,
   progress_unit      TEXT,
+  client             TEXT    NOT NULL DEFAULT '',
+  fair_tag           INTEGER NOT NULL DEFAULT 0,
   case_json          TEXT    NOT NULL
 );
-CREATE INDEX IF NOT EXISTS jobs_queue ON jobs (priority DESC, id) WHERE status = 'queued';
 CREATE INDEX IF NOT EXISTS jobs_status ON jobs (status, id);
 CREATE TABLE IF NOT EXISTS results (
   job_id      INTEGER PRIMARY KEY REFERENCES jobs (id) ON DELETE CASCADE,
@@ -100,7 +104,17 @@ const std::pair<const char*, const char*> added_job_columns[] = {
     {"name", "TEXT"},          {"kind", "TEXT"},           {"rows", "INTEGER"},
     {"failed_rows", "INTEGER"}, {"progress_done", "INTEGER"}, {"progress_total", "INTEGER"},
     {"progress_unit", "TEXT"},
+    {"client", "TEXT NOT NULL DEFAULT ''"}, {"fair_tag", "INTEGER NOT NULL DEFAULT 0"},
 };
+
+// Indexes over columns added after version 1: created once those exist.
+// The claim order of the fair queue (version 3) replaces jobs_queue
+// (priority DESC, id); jobs_client_queue finds a client's last queued tag.
+const char* const late_index_sql = R"sql(
+DROP INDEX IF EXISTS jobs_queue;
+CREATE INDEX IF NOT EXISTS jobs_fair_queue ON jobs (priority DESC, fair_tag, id) WHERE status = 'queued';
+CREATE INDEX IF NOT EXISTS jobs_client_queue ON jobs (client, priority, fair_tag) WHERE status = 'queued';
+)sql";
 
 #define WINDFIELD_COLUMNS "id, created_ms, name, length_unit, speed_unit, nx, nz, x0, z0, dx, dz"
 
@@ -284,6 +298,9 @@ class sqlite_job_store final : public job_store {
   bool record_sweep_progress(std::int64_t id, std::string_view owner, const sweep_progress& progress) override;
   bool complete(std::int64_t id, std::string_view owner, const std::string& result_json,
                 const result_summary& summary, double solve_ms) override;
+  completed_and_claimed complete_and_claim(std::int64_t id, std::string_view owner, const std::string& result_json,
+                                           const result_summary& summary, double solve_ms, bool claim_next,
+                                           std::int64_t lease_ms) override;
   bool fail(std::int64_t id, std::string_view owner, const std::string& error) override;
   bool finish_canceled(std::int64_t id, std::string_view owner, const std::optional<std::string>& partial_result,
                        const result_summary& summary) override;
@@ -451,6 +468,7 @@ sqlite_job_store::sqlite_job_store(store_options options) : job_store(std::move(
     for (auto [column, type] : added_job_columns)
       if (std::find(have.begin(), have.end(), column) == have.end())
         c->exec((std::string("ALTER TABLE jobs ADD COLUMN ") + column + " " + type).c_str());
+    c->exec(late_index_sql);
     c->exec(("PRAGMA user_version=" + std::to_string(schema_version)).c_str());
     c->exec("COMMIT");
   } catch (...) {
@@ -468,6 +486,35 @@ std::unique_ptr<job_store> open_sqlite_store(store_options options) {
 
 // ------------------------------------------------------------- submission
 
+namespace {
+
+constexpr std::size_t insert_chunk = 128;
+
+// The text of an INSERT of n rows (1 <= n <= insert_chunk), built once per n
+// and kept for the life of the program (the statement cache keys on it).
+std::string_view multi_row_insert(std::size_t n) {
+  static const std::vector<std::string> texts = [] {
+    std::vector<std::string> t(insert_chunk + 1);
+    for (std::size_t rows = 1; rows <= insert_chunk; ++rows) {
+      std::string sql =
+          "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json, name, kind, client, fair_tag) "
+          "VALUES ";
+      for (std::size_t r = 0; r < rows; ++r) {
+        if (r) sql += ", ";
+        sql += "('queued'";
+        for (int k = 1; k <= 8; ++k) sql += ", ?" + std::to_string(8 * r + k);
+        sql += ')';
+      }
+      sql += " RETURNING id";
+      t[rows] = std::move(sql);
+    }
+    return t;
+  }();
+  return texts.at(n);
+}
+
+}  // namespace
+
 submit_outcome sqlite_job_store::submit(std::span<const new_job> jobs, const std::optional<idempotency>& key) {
   const auto now = now_ms();
   return write("submit", [&](connection& c) {
@@ -481,18 +528,41 @@ submit_outcome sqlite_job_store::submit(std::span<const new_job> jobs, const std
         return out;
       }
     }
-    auto ins = c.prepare(
-        "INSERT INTO jobs (status, priority, created_ms, updated_ms, case_json, name, kind) "
-        "VALUES ('queued', ?1, ?2, ?2, ?3, ?4, ?5)");
-    for (const auto& j : jobs) {
-      ins.bind(1, j.priority).bind(2, now).bind(3, j.case_json);
-      if (j.name.empty()) ins.bind_null(4);
-      else ins.bind(4, j.name);
-      if (j.kind.empty()) ins.bind_null(5);
-      else ins.bind(5, j.kind);
-      ins.run();
-      out.ids.push_back(sqlite3_last_insert_rowid(c.db));
-      ins.reset();
+    const auto tags = fair_tags(jobs, [&](const std::vector<fair_key>& keys) {
+      std::vector<std::int64_t> first;
+      auto q = c.prepare(
+          "SELECT max(coalesce((SELECT min(fair_tag) FROM jobs WHERE status = 'queued' AND priority = ?1), 0), "
+          "           coalesce((SELECT max(fair_tag) + 1 FROM jobs WHERE status = 'queued' AND client = ?2 "
+          "                     AND priority = ?1), 0))");
+      for (auto& k : keys) {
+        q.bind(1, k.priority).bind(2, k.client);
+        first.push_back(q.step() ? q.i64(0) : 0);
+        q.reset();
+      }
+      return first;
+    });
+    // One INSERT of up to insert_chunk rows at a time (8 parameters a row).
+    for (std::size_t at = 0; at < jobs.size(); at += insert_chunk) {
+      const std::size_t n = std::min(insert_chunk, jobs.size() - at);
+      auto ins = c.prepare(multi_row_insert(n));
+      for (std::size_t r = 0; r < n; ++r) {
+        const auto& j = jobs[at + r];
+        const int b = static_cast<int>(8 * r);
+        ins.bind(b + 1, j.priority).bind(b + 2, now).bind(b + 3, now).bind(b + 4, j.case_json);
+        if (j.name.empty()) ins.bind_null(b + 5);
+        else ins.bind(b + 5, j.name);
+        if (j.kind.empty()) ins.bind_null(b + 6);
+        else ins.bind(b + 6, j.kind);
+        ins.bind(b + 7, j.client).bind(b + 8, tags[at + r]);
+      }
+      std::vector<std::int64_t> ids;
+      while (ins.step()) ids.push_back(ins.i64(0));
+      if (ids.size() != n)
+        throw store_error(SQLITE_INTERNAL, "submit: inserted " + std::to_string(ids.size()) + " of " +
+                                               std::to_string(n) + " jobs");
+      // RETURNING comes in no promised order; the rowids follow VALUES order.
+      std::sort(ids.begin(), ids.end());
+      out.ids.insert(out.ids.end(), ids.begin(), ids.end());
     }
     if (key) {
       auto k = c.prepare(
@@ -507,27 +577,38 @@ submit_outcome sqlite_job_store::submit(std::span<const new_job> jobs, const std
 
 // ------------------------------------------------------------- the worker side
 
+namespace {
+// Claims the next job in the caller's write transaction. INDEXED BY: left to
+// itself the planner may prefer (status, id) and sort every queued job; the
+// partial index yields the next job directly.
+std::optional<claimed_job> claim_in(sqlite_job_store::connection& c, std::string_view owner, std::int64_t lease_ms,
+                                    std::int64_t now);
+}  // namespace
+
 std::optional<claimed_job> sqlite_job_store::claim(std::string_view owner, std::int64_t lease_ms) {
   const auto now = now_ms();
-  // INDEXED BY: left to itself the planner may prefer (status, id) and sort
-  // every queued job; the partial index yields the next job directly.
-  return write("claim", [&](connection& c) -> std::optional<claimed_job> {
-    auto s = c.prepare(
-        "UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
-        "started_ms = ?3, updated_ms = ?3, attempts = attempts + 1, "
-        "progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
-        "progress_total = NULL, progress_unit = NULL "
-        "WHERE id = (SELECT id FROM jobs INDEXED BY jobs_queue WHERE status = 'queued' "
-        "            ORDER BY priority DESC, id LIMIT 1) "
-        "RETURNING id, case_json, attempts");
-    s.bind(1, owner).bind(2, now + lease_ms).bind(3, now);
-    std::optional<claimed_job> job;
-    if (s.step()) job = claimed_job{s.i64(0), s.text(1), s.i32(2)};
-    while (s.step()) {
-    }  // step to SQLITE_DONE before COMMIT
-    return job;
-  });
+  return write("claim", [&](connection& c) { return claim_in(c, owner, lease_ms, now); });
 }
+
+namespace {
+std::optional<claimed_job> claim_in(sqlite_job_store::connection& c, std::string_view owner, std::int64_t lease_ms,
+                                    std::int64_t now) {
+  auto s = c.prepare(
+      "UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
+      "started_ms = ?3, updated_ms = ?3, attempts = attempts + 1, "
+      "progress_iteration = NULL, progress_residual = NULL, progress_done = NULL, "
+      "progress_total = NULL, progress_unit = NULL "
+      "WHERE id = (SELECT id FROM jobs INDEXED BY jobs_fair_queue WHERE status = 'queued' "
+      "            ORDER BY priority DESC, fair_tag, id LIMIT 1) "
+      "RETURNING id, case_json, attempts");
+  s.bind(1, owner).bind(2, now + lease_ms).bind(3, now);
+  std::optional<claimed_job> job;
+  if (s.step()) job = claimed_job{s.i64(0), s.text(1), s.i32(2)};
+  while (s.step()) {
+  }  // step to SQLITE_DONE before COMMIT
+  return job;
+}
+}  // namespace
 
 bool sqlite_job_store::renew_lease(std::int64_t id, std::string_view owner, std::int64_t lease_ms) {
   const auto now = now_ms();
@@ -598,6 +679,18 @@ bool sqlite_job_store::complete(std::int64_t id, std::string_view owner, const s
   const auto now = now_ms();
   return write("complete", [&](connection& c) {
     return finish_with_result(c, id, owner, now, "succeeded", result_json, m, solve_ms);
+  });
+}
+
+completed_and_claimed sqlite_job_store::complete_and_claim(std::int64_t id, std::string_view owner,
+                                                           const std::string& result_json, const result_summary& m,
+                                                           double solve_ms, bool claim_next, std::int64_t lease_ms) {
+  const auto now = now_ms();
+  return write("complete", [&](connection& c) {
+    completed_and_claimed out;
+    out.completed = finish_with_result(c, id, owner, now, "succeeded", result_json, m, solve_ms);
+    if (claim_next) out.next = claim_in(c, owner, lease_ms, now);
+    return out;
   });
 }
 

@@ -1,6 +1,7 @@
 // Prometheus text rendering of the service's metrics (see metrics.hpp).
 #include "service/metrics.hpp"
 
+#include <chrono>
 #include <cstdio>
 
 namespace shearfoil::server {
@@ -65,6 +66,11 @@ void metrics::observe_solve(const std::string& outcome, double seconds) {
 }
 
 std::string metrics::render(const std::map<job_status, std::int64_t>& counts) const {
+  {
+    // Let the job outcomes being written right now be counted (finishing()).
+    std::unique_lock settle(finishing_, std::defer_lock);
+    (void)settle.try_lock_for(std::chrono::milliseconds(50));
+  }
   std::string out;
   out += "# HELP shearfoil_jobs Jobs in the database by status.\n# TYPE shearfoil_jobs gauge\n";
   std::int64_t queued = 0;

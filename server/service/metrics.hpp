@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <shared_mutex>
 #include <string>
 #include <tuple>
 
@@ -50,6 +51,12 @@ class metrics {
   void watch_processes(job_store* store) { processes_ = store; }
   static constexpr std::int64_t process_stale_ms = 15000;
 
+  // Held (shared) by a worker from the store write that finishes a job until
+  // its observe_solve(): render() waits (at most 50 ms) for such writes in
+  // flight, so that a job a client has seen finished is counted in a
+  // /metrics read after that.
+  std::shared_lock<std::shared_timed_mutex> finishing() const { return std::shared_lock(finishing_); }
+
   std::string render(const std::map<job_status, std::int64_t>& counts) const;
 
  private:
@@ -59,6 +66,7 @@ class metrics {
   histogram http_seconds_, solve_seconds_;
   std::atomic<int> workers_busy_{0};
   job_store* processes_ = nullptr;
+  mutable std::shared_timed_mutex finishing_;
 };
 
 }  // namespace shearfoil::server

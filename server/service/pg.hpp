@@ -48,6 +48,12 @@ class params {
   std::vector<std::optional<std::string>> values_;
 };
 
+// PostgreSQL array literals in text form, for passing a whole column of a
+// multi-row statement as one parameter ($n::text[], unnest(...)): elements are
+// double-quoted with " and \ escaped; nullopt is NULL.
+std::string text_array(const std::vector<std::optional<std::string>>& values);
+std::string int_array(const std::vector<std::int64_t>& values);
+
 // The rows of a statement that succeeded.
 class result {
  public:

@@ -84,8 +84,16 @@ void worker_pool::notify() {
 }
 
 void worker_pool::request_cancel(std::int64_t id) {
+  if (slots_.empty()) return;
+  std::lock_guard lock(mutex_);
   for (auto& s : slots_)
-    if (s->job.load() == id) s->cancel = true;
+    if (s->job.load() == id) {
+      s->cancel = true;
+      return;
+    }
+  // Not running here (yet): a slot that takes this job later finds it.
+  if (early_cancels_.size() >= 1024) early_cancels_.erase(early_cancels_.begin(), early_cancels_.begin() + 512);
+  early_cancels_.push_back(id);
 }
 
 namespace {
@@ -198,6 +206,16 @@ void worker_pool::run(slot& s) {
     {
       std::unique_lock lock(mutex_);
       if (!claiming_) {
+        if (s.next) {  // claimed with the last completion: hand it back
+          lock.unlock();
+          try {
+            store_.release(s.next->id, s.owner);
+          } catch (const std::exception&) {
+            // It stays `running` until its lease expires; then it is requeued.
+          }
+          s.next.reset();
+          lock.lock();
+        }
         wake_.wait(lock, [&] { return stopping_.load(); });
         break;
       }
@@ -205,7 +223,12 @@ void worker_pool::run(slot& s) {
     }
     std::optional<claimed_job> job;
     try {
-      job = store_.claim(s.owner, options_.lease_ms);
+      if (s.next) {
+        job = std::move(s.next);
+        s.next.reset();
+      } else {
+        job = store_.claim(s.owner, options_.lease_ms);
+      }
       backoff = std::chrono::milliseconds(10);
     } catch (const std::exception& e) {
       log_event(spdlog::level::warn, "claim failed", {{"worker", s.owner}, {"error", e.what()}});
@@ -341,15 +364,16 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
   {
     std::lock_guard lock(mutex_);
     s.job = job.id;
+    // A cancel that reached this process between the claim and the line
+    // above found no slot running the job; it left the id here. One that
+    // reached only the database (a lost notification) is read by the
+    // supervisor within 250 ms.
+    if (auto it = std::find(early_cancels_.begin(), early_cancels_.end(), job.id); it != early_cancels_.end()) {
+      early_cancels_.erase(it);
+      s.cancel = true;
+    }
   }
   metrics_.add_workers_busy(1);
-  // A cancel that arrived between the claim and the line above found no slot
-  // running this job to flag in memory: read it from the store once.
-  try {
-    if (store_.cancel_requested(job.id)) s.cancel = true;
-  } catch (const std::exception&) {
-    // The supervisor reads it again within 250 ms.
-  }
   const job_run run{s, job, clock_type::now()};
 
   std::optional<parsed_case> parsed = case_of(run);
@@ -439,10 +463,18 @@ void worker_pool::record_outcome(const job_run& run, case_kind kind, const run_o
   }
 }
 
+// Each outcome is counted in the metrics inside metrics::finishing(), together
+// with the store write that makes it visible: a /metrics that is read after
+// a client saw the job finished counts it (render waits for writes in flight).
 void worker_pool::finish_failed(const job_run& run, const std::string& reason) {
   log_event(spdlog::level::info, "job failed", {{"job", run.job.id}, {"error", reason}});
-  persist("fail", [&] { return store_.fail(run.job.id, run.s.owner, reason); });
-  metrics_.observe_solve("failed", seconds_since(run.started));
+  const double seconds = seconds_since(run.started);
+  persist("fail", [&] {
+    auto counted = metrics_.finishing();
+    const bool ok = store_.fail(run.job.id, run.s.owner, reason);
+    metrics_.observe_solve("failed", seconds);
+    return ok;
+  });
   if (finished_) finished_(run.job.id);
 }
 
@@ -468,18 +500,29 @@ void worker_pool::finish_canceled(const job_run& run, const std::optional<std::s
     finish_failed(run, text);
     return;
   }
-  persist("cancel", [&] { return store_.finish_canceled(run.job.id, run.s.owner, partial, summary); });
-  metrics_.observe_solve("canceled", seconds);
+  persist("cancel", [&] {
+    auto counted = metrics_.finishing();
+    const bool ok = store_.finish_canceled(run.job.id, run.s.owner, partial, summary);
+    metrics_.observe_solve("canceled", seconds);
+    return ok;
+  });
   log_event(spdlog::level::info, "job canceled", {{"job", run.job.id}});
   if (finished_) finished_(run.job.id);
 }
 
 void worker_pool::finish_succeeded(const job_run& run, const std::string& text, const result_summary& summary) {
   const double seconds = seconds_since(run.started);
-  bool ok = persist("complete",
-                    [&] { return store_.complete(run.job.id, run.s.owner, text, summary, seconds * 1000.0); });
+  // While the queue has work, the completion also claims this slot's next
+  // job: one round trip per job.
+  bool ok = persist("complete", [&] {
+    auto counted = metrics_.finishing();
+    auto out = store_.complete_and_claim(run.job.id, run.s.owner, text, summary, seconds * 1000.0,
+                                         claiming_.load(), options_.lease_ms);
+    run.s.next = std::move(out.next);
+    metrics_.observe_solve(summary.converged ? "succeeded" : "succeeded_not_converged", seconds);
+    return out.completed;
+  });
   if (!ok) log_event(spdlog::level::warn, "job was taken from this worker; result discarded", {{"job", run.job.id}});
-  metrics_.observe_solve(summary.converged ? "succeeded" : "succeeded_not_converged", seconds);
   if (log_enabled(spdlog::level::debug))
     log_event(spdlog::level::debug, "job succeeded",
               {{"job", run.job.id}, {"solve_ms", seconds * 1000.0}, {"converged", summary.converged}});

@@ -106,6 +106,9 @@ class worker_pool {
     std::atomic<bool> lost{false};         // the lease could not be renewed: another process may own the job
     std::string owner;
     std::atomic<bool> exited{false};
+    // The job claimed together with the last completion (complete_and_claim),
+    // run next without another claim; only this slot's thread touches it.
+    std::optional<claimed_job> next;
   };
   // One claimed job on one worker, and the steps of running it.
   struct job_run {
@@ -138,6 +141,10 @@ class worker_pool {
   std::atomic<bool> claiming_{true};
   std::atomic<bool> stopping_{false};
   std::uint64_t notifications_ = 0;  // guarded by mutex_
+  // Cancels requested for jobs no slot was running at that moment (it may be
+  // between its claim and taking the job); bounded, oldest dropped. Guarded
+  // by mutex_, as the slots' job ids are when they are set.
+  std::vector<std::int64_t> early_cancels_;
   struct prepared {
     contract::parsed_case parsed;
     std::size_t cost;

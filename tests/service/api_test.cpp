@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -706,6 +711,77 @@ TEST(Api, OneServerPerDatabaseFile) {
   service_config cfg = first.config();
   service_app second(cfg);
   EXPECT_THROW(second.start(), std::runtime_error);
+}
+
+// POSTs `body` to 127.0.0.1:port from the local address `from` (another
+// loopback address: another client to the server); returns the response
+// body, empty when the exchange failed.
+std::string post_from(const char* from, int port, const std::string& path, const std::string& body) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return {};
+  timeval tv{30, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in local{};
+  local.sin_family = AF_INET;
+  ::inet_pton(AF_INET, from, &local.sin_addr);
+  sockaddr_in server{};
+  server.sin_family = AF_INET;
+  server.sin_port = htons(static_cast<std::uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &server.sin_addr);
+  std::string response;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&local), sizeof local) == 0 &&
+      ::connect(fd, reinterpret_cast<sockaddr*>(&server), sizeof server) == 0) {
+    const std::string request = "POST " + path + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                                "\r\nContent-Type: application/json\r\nConnection: close\r\nContent-Length: " +
+                                std::to_string(body.size()) + "\r\n\r\n" + body;
+    if (::send(fd, request.data(), request.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(request.size())) {
+      char buf[4096];
+      for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) response.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  ::close(fd);
+  const auto blank = response.find("\r\n\r\n");
+  return blank == std::string::npos ? std::string() : response.substr(blank + 4);
+}
+
+// The fair queue against the real server: client A (127.0.0.1) posts a
+// batch of 200 jobs, then client B (127.0.0.2) posts one; a server with no
+// workers takes both, and a server with one worker then runs them on the
+// same database. B's job must be among the first claims (the queue's head,
+// A's first job, may go before it), not behind A's 200.
+TEST(Api, FairQueueStartsAnotherClientsJobWithinTheFirstClaimsAfterABigBatch) {
+  temp_dir dir;
+  std::vector<std::string> a_ids;
+  std::string b_id;
+  json a_case = uniform_case(4.0, 160);  // a few ms each: started_ms orders the claims
+  {
+    test_server s([](service_config& c) { c.workers = 0; }, &dir);
+    auto c = s.client();
+    json batch = json::array();
+    for (int i = 0; i < 200; ++i) batch.push_back(a_case);
+    auto r = post_json(c, "/v1/jobs:batch", batch);
+    ASSERT_EQ(r->status, 202) << r->body;
+    const json created = body_json(r);
+    for (auto& j : created["jobs"]) a_ids.push_back(j["id"]);
+    auto b = json::parse(post_from("127.0.0.2", s.port(), "/v1/jobs", uniform_case(1.0, 160).dump()), nullptr, false);
+    ASSERT_TRUE(b.is_object() && b.contains("id")) << b.dump();
+    b_id = b["id"];
+  }
+  ASSERT_EQ(a_ids.size(), 200u);
+  test_server s([](service_config& c) { c.workers = 1; }, &dir);
+  auto c = s.client();
+  const json b = wait_terminal(c, b_id, std::chrono::seconds(30));
+  ASSERT_EQ(b["status"], "succeeded") << b.dump();
+  const auto b_started = s.store().get(std::stoll(b_id))->started_ms.value();
+  int started_before_b = 0;
+  for (const auto& id : a_ids) {
+    auto r = s.store().get(std::stoll(id));
+    if (r->started_ms && *r->started_ms < b_started) ++started_before_b;
+  }
+  EXPECT_LE(started_before_b, 2) << "claims of client A's jobs before client B's one job";
+  // A's jobs ran in their own order behind it.
+  auto first = s.store().get(std::stoll(a_ids.front()));
+  EXPECT_TRUE(first->started_ms && *first->started_ms <= b_started);
 }
 
 TEST(Api, MetricsCountRequestsByRouteAndCode) {

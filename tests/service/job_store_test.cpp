@@ -91,13 +91,20 @@ class JobStore : public ::testing::Test {
 TEST_F(JobStore, CreatesWalDatabaseWithIndexesTheQueriesUse) {
   SKIP_UNLESS_SQLITE();
   EXPECT_EQ(query(options.path, "PRAGMA journal_mode"), std::vector<std::string>{"wal"});
-  // The claim's subquery walks the partial queue index; listings by status use
-  // (status, id); unfiltered listings walk the rowid backwards.
+  // The claim's subquery walks the partial queue index in fair-queue order;
+  // the fair tags' starting points read the same index and the per-client
+  // one; listings by status use (status, id); unfiltered listings walk the
+  // rowid backwards.
   const auto claim = plan(options.path,
-                          "SELECT id FROM jobs INDEXED BY jobs_queue WHERE status = 'queued' "
-                          "ORDER BY priority DESC, id LIMIT 1");
-  EXPECT_NE(claim.find("jobs_queue"), std::string::npos) << claim;
+                          "SELECT id FROM jobs INDEXED BY jobs_fair_queue WHERE status = 'queued' "
+                          "ORDER BY priority DESC, fair_tag, id LIMIT 1");
+  EXPECT_NE(claim.find("jobs_fair_queue"), std::string::npos) << claim;
   EXPECT_EQ(claim.find("TEMP B-TREE"), std::string::npos) << claim;
+  const auto head = plan(options.path, "SELECT min(fair_tag) FROM jobs WHERE status = 'queued' AND priority = 3");
+  EXPECT_NE(head.find("jobs_fair_queue"), std::string::npos) << head;
+  const auto last = plan(options.path,
+                         "SELECT max(fair_tag) FROM jobs WHERE status = 'queued' AND client = 'a' AND priority = 3");
+  EXPECT_NE(last.find("jobs_client_queue"), std::string::npos) << last;
   const auto by_status = plan(options.path,
                               "SELECT id FROM jobs WHERE status = 'succeeded' AND id < 5 ORDER BY id DESC LIMIT 51");
   EXPECT_NE(by_status.find("jobs_status"), std::string::npos) << by_status;
@@ -292,7 +299,7 @@ TEST(JobStoreMigration, AVersionOneFileGainsTheWindfieldsTableAndSweepColumns) {
   o.path = path;
   auto opened = open_job_store(o);
   job_store& store = *opened;
-  EXPECT_EQ(query(path, "PRAGMA user_version"), std::vector<std::string>{"2"});
+  EXPECT_EQ(query(path, "PRAGMA user_version"), std::vector<std::string>{"3"});
   EXPECT_EQ(store.get(1)->kind, "");
   EXPECT_EQ(store.counts()[job_status::queued], 1);
   windfield_meta m;
@@ -315,6 +322,107 @@ TEST_F(JobStore, ClaimsHighestPriorityThenOldest) {
   std::vector<std::int64_t> order;
   while (auto j = store->claim("w", 60000)) order.push_back(j->id);
   EXPECT_EQ(order, (std::vector<std::int64_t>{high1, high2, low, neg}));
+}
+
+std::vector<new_job> client_jobs(const std::string& client, int n, int priority = 0) {
+  auto jobs = make_jobs(n, priority);
+  for (auto& j : jobs) j.client = client;
+  return jobs;
+}
+
+// The fair queue: a batch of 200 from client A and then one job from B; B's
+// job is the second claim (it enters at the queue's head, behind the job
+// already there), and, both having work queued, A and B then alternate.
+TEST_F(JobStore, FairQueueServesAnotherClientsSingleJobWithinTheFirstClaims) {
+  const auto a = store->submit(client_jobs("addr:a", 200), std::nullopt).ids;
+  const auto b = store->submit(client_jobs("addr:b", 3), std::nullopt).ids;
+  std::vector<std::int64_t> order;
+  for (int i = 0; i < 8; ++i) order.push_back(store->claim("w", 60000)->id);
+  EXPECT_EQ(order, (std::vector<std::int64_t>{a[0], b[0], a[1], b[1], a[2], b[2], a[3], a[4]}));
+  // A client arriving later still starts at the head, not behind A's rest.
+  const auto c = store->submit(client_jobs("addr:c", 1), std::nullopt).ids;
+  EXPECT_EQ(store->claim("w", 60000)->id, a[5]);
+  EXPECT_EQ(store->claim("w", 60000)->id, c[0]);
+  EXPECT_EQ(store->claim("w", 60000)->id, a[6]);
+}
+
+// Priority comes first; the turns are taken within each priority, and a
+// client's own jobs keep their order.
+TEST_F(JobStore, FairQueueKeepsPriorityFirstAndEachClientsOrder) {
+  const auto a = store->submit(client_jobs("addr:a", 3), std::nullopt).ids;
+  const auto b = store->submit(client_jobs("addr:b", 2), std::nullopt).ids;
+  const auto urgent = store->submit(client_jobs("addr:a", 2, 7), std::nullopt).ids;
+  const auto low = store->submit(client_jobs("addr:b", 1, -1), std::nullopt).ids;
+  std::vector<std::int64_t> order;
+  while (auto j = store->claim("w", 60000)) order.push_back(j->id);
+  EXPECT_EQ(order, (std::vector<std::int64_t>{urgent[0], urgent[1], a[0], b[0], a[1], b[1], a[2], low[0]}));
+}
+
+// A batch is one multi-row statement (SQLite: chunks of 128 rows): 300 rows
+// with quotes, backslashes, non-ASCII text and empty names come back in
+// request order, byte for byte.
+TEST_F(JobStore, ABatchOfManyRowsIsStoredInRequestOrderByteForByte) {
+  std::vector<new_job> jobs;
+  for (int i = 0; i < 300; ++i) {
+    new_job j;
+    j.case_json = "{\"n\":" + std::to_string(i) + ",\"s\":\"q\\\"b\\\\ \u00e9{},NULL\"}";
+    j.priority = i % 3;
+    j.name = i % 4 == 0 ? std::string() : "name \"" + std::to_string(i) + "\" \\ ,{}";
+    j.kind = i % 5 == 0 ? std::string() : "single";
+    j.client = "addr:x";
+    jobs.push_back(j);
+  }
+  const auto ids = store->submit(jobs, std::nullopt).ids;
+  ASSERT_EQ(ids.size(), 300u);
+  EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
+  EXPECT_EQ(std::set<std::int64_t>(ids.begin(), ids.end()).size(), 300u);
+  for (int i = 0; i < 300; ++i) {
+    auto r = store->get(ids[i], true);
+    ASSERT_TRUE(r) << i;
+    EXPECT_EQ(r->case_json, jobs[i].case_json) << i;
+    EXPECT_EQ(r->name, jobs[i].name) << i;
+    EXPECT_EQ(r->kind, jobs[i].kind) << i;
+    EXPECT_EQ(r->priority, i % 3) << i;
+    EXPECT_EQ(r->status, job_status::queued);
+  }
+}
+
+// One call completes under the lease and claims the next job; without the
+// lease nothing is written but the claim still happens.
+TEST_F(JobStore, CompleteAndClaimFinishesUnderTheLeaseAndTakesTheNextJob) {
+  const auto a = submit_one(*store, "{\"a\":1}");
+  const auto b = submit_one(*store, "{\"b\":1}");
+  const auto c = submit_one(*store, "{\"c\":1}");
+  ASSERT_EQ(store->claim("w1", 60000)->id, a);
+  result_summary m{0.25, 0.002, -0.05, -0.01, true, 7};
+  auto out = store->complete_and_claim(a, "w1", "{\"cl\":0.25}", m, 2.5, true, 60000);
+  EXPECT_TRUE(out.completed);
+  ASSERT_TRUE(out.next);
+  EXPECT_EQ(out.next->id, b);
+  EXPECT_EQ(out.next->case_json, "{\"b\":1}");
+  EXPECT_EQ(out.next->attempts, 1);
+  auto ra = store->get(a);
+  EXPECT_EQ(ra->status, job_status::succeeded);
+  EXPECT_DOUBLE_EQ(ra->summary->cl, 0.25);
+  EXPECT_EQ(ra->summary->iterations, 7);
+  EXPECT_DOUBLE_EQ(*ra->solve_ms, 2.5);
+  EXPECT_EQ(store->result(a), "{\"cl\":0.25}");
+  EXPECT_EQ(store->get(b)->status, job_status::running);
+  // A stale owner: the completion is refused, the claim of c goes ahead.
+  out = store->complete_and_claim(b, "someone-else", "{}", {}, 1.0, true, 60000);
+  EXPECT_FALSE(out.completed);
+  ASSERT_TRUE(out.next);
+  EXPECT_EQ(out.next->id, c);
+  EXPECT_EQ(store->get(b)->status, job_status::running);
+  EXPECT_FALSE(store->result(b));
+  // Without claim_next, or with nothing queued, no job comes back.
+  out = store->complete_and_claim(b, "w1", "{}", {}, 1.0, false, 60000);
+  EXPECT_TRUE(out.completed);
+  EXPECT_FALSE(out.next);
+  out = store->complete_and_claim(c, "someone-else", "{}", {}, 1.0, true, 60000);
+  EXPECT_TRUE(out.completed);
+  EXPECT_FALSE(out.next);
+  EXPECT_EQ(query(options.path, "SELECT count(*) FROM results"), std::vector<std::string>{"3"});
 }
 
 TEST_F(JobStore, ClaimTakesALeaseAndCompleteWritesExactlyOneResult) {
@@ -692,8 +800,8 @@ TEST(JobStorePostgres, ManyStoresOpeningAtOnceMigrateOnce) {
   for (auto& t : threads) t.join();
   for (auto& e : errors) EXPECT_EQ(e, "");
   EXPECT_EQ(opened, 8);
-  EXPECT_EQ(query(o.path, "SELECT count(*) FROM shearfoil_schema"), std::vector<std::string>{"1"});
-  EXPECT_EQ(query(o.path, "SELECT max(version) FROM shearfoil_schema"), std::vector<std::string>{"1"});
+  EXPECT_EQ(query(o.path, "SELECT count(*) FROM shearfoil_schema"), std::vector<std::string>{"2"});
+  EXPECT_EQ(query(o.path, "SELECT max(version) FROM shearfoil_schema"), std::vector<std::string>{"2"});
 }
 
 TEST(JobStorePostgres, ANewerSchemaIsRefusedWithOneLine) {
@@ -709,7 +817,7 @@ TEST(JobStorePostgres, ANewerSchemaIsRefusedWithOneLine) {
   } catch (const store_error& e) {
     EXPECT_EQ(e.what_kind(), store_error::kind::schema);
     const std::string what = e.what();
-    EXPECT_NE(what.find("has schema version 7, newer than this program's 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("has schema version 7, newer than this program's 2"), std::string::npos) << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
 }

@@ -411,7 +411,7 @@ TEST(ScaleOut, ProcessesStartingTogetherMigrateOnceAndANewerSchemaIsRefusedWithO
     for (std::string line; std::getline(lines, line);)
       if (!line.empty() && line[0] != '{') {
         ++plain;
-        EXPECT_NE(line.find("has schema version 99, newer than this program's 1"), std::string::npos) << line;
+        EXPECT_NE(line.find("has schema version 99, newer than this program's 2"), std::string::npos) << line;
       }
     EXPECT_EQ(plain, 1) << log;
   }
