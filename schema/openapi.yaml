@@ -87,8 +87,12 @@ paths:
       summary: Submit one case
       description: |
         Validates the case against the case schema and queues it. The queue priority is
-        the case's `priority` member (higher first; ties run oldest first), or the
-        `priority` query parameter, which overrides it. With an `Idempotency-Key`, the
+        the case's `priority` member (higher first), or the `priority` query parameter,
+        which overrides it. Within a priority the queue is fair between clients: a
+        client is the bearer token it sent (all holders of one token are one client),
+        else its address; clients with queued jobs take turns, one job each, and a
+        client's own jobs run oldest first, so another client's 1000-job batch delays a
+        single job by a few claims, not by the batch. With an `Idempotency-Key`, the
         same key with the same body (compared as JSON, not as bytes) answers 200 with the
         job created the first time; the same key with a different body answers 409.
         A stored wind field (`onset.field.type = "stored"`) is looked up now: an unknown id
@@ -177,7 +181,9 @@ paths:
         An array of 1..1000 cases. If any case is invalid, nothing is queued and the 422
         lists every failing field with pointers into the array ("/3/panels",
         "/1/onset/field/id" for an unknown stored wind field). Honours
-        `Idempotency-Key` and `priority` like POST /v1/jobs.
+        `Idempotency-Key` and `priority` like POST /v1/jobs. The batch's jobs queue as
+        one client's (POST /v1/jobs: they take turns with other clients' jobs of the
+        same priority).
       operationId: submitBatch
       security: [{}, {bearer: []}]
       parameters:
@@ -682,7 +688,7 @@ components:
     Priority:
       name: priority
       in: query
-      description: Overrides the case's `priority` (higher runs first).
+      description: Overrides the case's `priority` (higher runs first; within a priority, clients take turns).
       schema: {type: integer, minimum: -100, maximum: 100}
   schemas:
     Status:

@@ -395,7 +395,9 @@ TEST(ScaleOut, ProcessesStartingTogetherMigrateOnceAndANewerSchemaIsRefusedWithO
   for (int i = 0; i < 3; ++i)
     all.push_back(std::make_unique<child>(std::vector<std::string>{"worker", "--db", uri}, dir.file("w" + std::to_string(i))));
   for (auto& p : all) EXPECT_TRUE(p->wait_ready()) << p->log_text();
-  EXPECT_EQ(sql1(uri, "SELECT count(*) FROM shearfoil_schema"), "1");
+  // Each migration once (this program has 2), however many processes raced.
+  EXPECT_EQ(sql1(uri, "SELECT count(*) FROM shearfoil_schema"), "2");
+  EXPECT_EQ(sql1(uri, "SELECT count(DISTINCT version) FROM shearfoil_schema"), "2");
   for (auto& p : all) p->stop();
 
   sql(uri, "INSERT INTO shearfoil_schema VALUES (99, 0, 'a newer shearfoil')");
