@@ -2,8 +2,10 @@
 // for deployments where API servers and workers run as many processes on many
 // machines around one database.
 //
-// Claiming: one statement, UPDATE ... WHERE id = (SELECT ... FOR UPDATE SKIP
-// LOCKED LIMIT 1) RETURNING, in its own (autocommit) transaction: concurrent
+// Claiming: one statement, UPDATE ... WHERE id = (SELECT ... ORDER BY
+// priority DESC, fair_tag, id LIMIT 1 FOR UPDATE SKIP LOCKED) RETURNING, in
+// its own (autocommit) transaction, or appended to the completion of the
+// worker's previous job in the same statement (complete_and_claim): concurrent
 // claimers skip each other's locked row instead of queueing behind it, and a
 // claim marks the job running, counts the attempt and writes the lease (owner
 // + expiry) at once. Every later write of the worker is guarded by
@@ -30,6 +32,14 @@
 // ones are dropped too, and new connection attempts back off (reconnect_min_ms
 // doubling to reconnect_max_ms); meanwhile every call fails at once with
 // store_error(unavailable), which the API turns into 503 + Retry-After.
+//
+// Round trips: every statement is prepared once per connection (pg.hpp); a
+// batch is one INSERT ... SELECT FROM unnest(arrays) after one query for the
+// fair tags' starting points; a busy worker spends one statement per job.
+// synchronous_commit stays as the server has it: a completion (which now
+// carries the next claim) must be durable when acknowledged; lease renewals,
+// progress and heartbeats are single small statements a few times a second
+// per worker, not worth a durability trade-off.
 //
 // Schema: versioned migrations in the table shearfoil_schema, applied at open
 // inside one transaction holding an advisory lock, so that several processes

@@ -354,8 +354,11 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
 
   json slow = gaussian_case(81);  // many short iterations: seconds in all
   slow["iteration"] = {{"max", 1000}, {"tolerance", 1e-15}};
-  for (int round = 0; round < 3; ++round) {
-    const std::string id = submit(c, slow);
+  // Posts the slow case and its cancel to `front` (an API server with no
+  // workers) and measures until the job is canceled wherever it runs.
+  auto cancel_round = [&](child& front, const char* where) {
+    auto fc = front.client();
+    const std::string id = submit(fc, slow);
     ASSERT_FALSE(id.empty());
     const auto give_up = steady::now() + std::chrono::seconds(20);
     while (sql1(uri, "SELECT status FROM jobs WHERE id = " + id) != "running" && steady::now() < give_up)
@@ -364,7 +367,7 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
     // its tolerance within 300 ms, and the job then succeeds before the cancel.
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto t0 = steady::now();
-    auto r = c.Post(("/v1/jobs/" + id + "/cancel").c_str());
+    auto r = fc.Post(("/v1/jobs/" + id + "/cancel").c_str());
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 202) << r->body;
     while (sql1(uri, "SELECT status FROM jobs WHERE id = " + id) == "running" &&
@@ -374,10 +377,17 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
     EXPECT_EQ(sql1(uri, "SELECT status FROM jobs WHERE id = " + id), "canceled");
     // The requirement itself (LISTEN/NOTIFY takes it there in milliseconds;
     // the supervisor's 250 ms poll of the cancel flag is the fallback).
-    EXPECT_LT(ms, 500.0) << "cancel took " << ms << " ms";
-    std::printf("[ cancel   ] POST cancel -> job canceled in the worker process: %.0f ms\n", ms);
-  }
+    EXPECT_LT(ms, 500.0) << "cancel took " << ms << " ms (" << where << ")";
+    std::printf("[ cancel   ] POST cancel -> job canceled in %s: %.0f ms\n", where, ms);
+  };
+  for (int round = 0; round < 3; ++round) cancel_round(*api, "a worker process");
+  // The same when the job runs in the solver threads of another API server
+  // (`serve --workers 1`) and the cancel is posted to the first one.
   w->stop();
+  child serving({"serve", "--port", "0", "--workers", "1", "--db", uri}, dir.file("serving.log"));
+  ASSERT_TRUE(serving.wait_ready()) << serving.log_text();
+  for (int round = 0; round < 2; ++round) cancel_round(*api, "another API server's workers");
+  serving.stop();
   api->stop();
 }
 
