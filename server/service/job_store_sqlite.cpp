@@ -452,8 +452,13 @@ sqlite_job_store::sqlite_job_store(store_options options) : job_store(std::move(
   std::lock_guard lock(write_mutex_);
   c->exec("BEGIN IMMEDIATE");
   try {
-    auto v = c->prepare("PRAGMA user_version");
-    int version = v.step() ? v.i32(0) : 0;
+    int version = 0;
+    {
+      // Reset before the DDL below: DROP INDEX refuses to run beside an
+      // unfinished statement ("database table is locked").
+      auto v = c->prepare("PRAGMA user_version");
+      version = v.step() ? v.i32(0) : 0;
+    }
     if (version > schema_version)
       throw store_error(SQLITE_MISMATCH, "database " + options_.path + " has schema version " +
                                              std::to_string(version) + ", newer than this program's");
