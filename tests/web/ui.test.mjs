@@ -409,8 +409,9 @@ test('a microburst flight sweep from the form draws the wind field, Cl\' and Cm\
   // The page's microburst (drawn in the browser) is the server's: the same
   // winds at every station of the table (ft and m/s here).
   const [ix, iz, iu, iw] = ['x', 'altitude', 'wind_u', 'wind_w'].map((name) => table.columns.indexOf(name));
-  const browser_winds = await page.evaluate((points) => {
-    const { model } = window.shearfoil_fields.make_microburst({});
+  const browser_winds = await page.evaluate(async (points) => {
+    const { make_microburst } = await import('/fields.mjs');
+    const { model } = make_microburst({});
     return points.map(([x, z]) => model.at(x * 0.3048, z * 0.3048));
   }, table.rows.map((row) => [row[ix], row[iz]]));
   table.rows.forEach((row, k) => {

@@ -1,0 +1,148 @@
+// The data behind the page's plots and tables, taken out of results: Cp
+// curves, boundary-layer curves (Cf, H), a sweep table's columns, the polar
+// views a table supports (Cl-α, Cm-α, drag polar Cl-Cd, Cl/Cd-α), stations
+// with separated layers, column headers with symbols and units, and the
+// curves of several jobs overlaid. Pure: no DOM (node's unit tests import
+// it); drawing is in results.mjs, sweeps.mjs and compare.mjs.
+
+// The table's column `name` as numbers (anything else -> NaN), or null
+// when the table has no such column.
+export function column(table, name) {
+  const index = table && Array.isArray(table.columns) ? table.columns.indexOf(name) : -1;
+  if (index < 0) return null;
+  return table.rows.map((row) => (typeof row[index] === 'number' ? row[index] : Number.NaN));
+}
+
+// The raw values of a column (null when absent).
+function raw_column(table, name) {
+  const index = table && Array.isArray(table.columns) ? table.columns.indexOf(name) : -1;
+  return index < 0 ? null : table.rows.map((row) => row[index]);
+}
+
+// -Cp against x/c on each surface: {upper: {xs, ys}, lower: {xs, ys}}, or
+// null when the result has no surface data.
+export function cp_curves(result) {
+  const surface = result && result.surface;
+  if (!surface || !surface.upper || !surface.lower) return null;
+  const side = (s) => ({ xs: s.x.slice(), ys: s.cp.map((v) => (typeof v === 'number' ? -v : Number.NaN)) });
+  return { upper: side(surface.upper), lower: side(surface.lower) };
+}
+
+// One boundary-layer quantity ("cf", "h", "dstar", "theta", "n", "ue")
+// against x/c on each surface of a viscous result, with where the layer
+// turns turbulent and where it separates: {upper: {xs, ys, transition,
+// separation}, lower: ...}, or null for an inviscid result.
+export function boundary_layer_curves(result, key) {
+  const viscous = result && result.viscous;
+  if (!viscous || typeof viscous !== 'object') return null;
+  const out = {};
+  for (const side of ['upper', 'lower']) {
+    const layer = viscous[side];
+    if (!layer || !Array.isArray(layer.x) || !Array.isArray(layer[key])) return null;
+    const finite_or_null = (v) => (typeof v === 'number' && Number.isFinite(v) ? v : null);
+    out[side] = {
+      xs: layer.x.slice(),
+      ys: layer[key].map((v) => (typeof v === 'number' ? v : Number.NaN)),
+      transition: finite_or_null(layer.transition_x ?? (viscous.transition || {})[side]),
+      separation: finite_or_null(layer.separation_x ?? (viscous.separation || {})[side]),
+    };
+  }
+  return out;
+}
+
+// Whether a sweep table's rows carry viscous drag: the viscous solve adds
+// cd_friction and cd_pressure beside cd; without them cd is the inviscid
+// pressure drag (about 0), which makes no drag polar.
+export function has_viscous_drag(table) {
+  return Boolean(table && Array.isArray(table.columns) &&
+    (table.columns.includes('cd_friction') || table.columns.includes('cd_pressure')));
+}
+
+// The curves of an α polar's table: lift, moments and (when the rows carry
+// viscous drag) the drag polar Cl-Cd and the lift-to-drag ratio Cl/Cd
+// against α (only where Cd > 0).
+export function polar_curves(table) {
+  const alpha = column(table, 'alpha_deg') || [];
+  const lift_name = table.columns.includes('cl') ? 'cl' : 'cl_prime';
+  const cl = column(table, lift_name) || [];
+  const out = {
+    alpha, cl, lift_name,
+    cm_le: column(table, 'cm_le') || column(table, 'cm_le_prime') || [],
+    cm_c4: column(table, 'cm_c4') || column(table, 'cm_c4_prime'),
+    viscous: has_viscous_drag(table),
+  };
+  if (out.viscous) {
+    const cd = column(table, 'cd') || [];
+    out.cd = cd;
+    out.cl_cd = cl.map((v, i) => (Number.isFinite(v) && cd[i] > 0 ? v / cd[i] : Number.NaN));
+  }
+  return out;
+}
+
+// Whether a table value says "the layer separated here": an x/c (a number),
+// true, or a non-empty text or list (e.g. "upper 0.93").
+function separated_value(value) {
+  if (value === null || value === undefined || value === false) return false;
+  if (typeof value === 'number') return Number.isFinite(value);
+  if (typeof value === 'string') return value.trim() !== '' && value.trim() !== 'none';
+  if (Array.isArray(value)) return value.some(separated_value);
+  if (typeof value === 'object') return Object.values(value).some(separated_value);
+  return Boolean(value);
+}
+
+// Which rows of a sweep table have a separated layer: any column named
+// "separation" or "separation_*" that holds a value, or a row status
+// "separated". An array of booleans, one per row, or null when the table
+// carries no separation information at all.
+export function separated_rows(table) {
+  if (!table || !Array.isArray(table.columns)) return null;
+  const names = table.columns.filter((name) => name === 'separation' || name.startsWith('separation_'));
+  const status = raw_column(table, 'status');
+  const statuses_say = status && status.some((s) => s === 'separated');
+  if (names.length === 0 && !statuses_say) return null;
+  const columns = names.map((name) => raw_column(table, name));
+  return table.rows.map((_, i) => columns.some((values) => separated_value(values[i])) ||
+    Boolean(status && status[i] === 'separated'));
+}
+
+// Column headers with symbols and units, as airfoil tables print them.
+const SYMBOLS = {
+  alpha_deg: 'α (deg)', cl: 'Cl', cd: 'Cd', cm_le: 'Cm_le', cm_c4: 'Cm_c/4',
+  cl_prime: 'Cl′', cm_le_prime: 'Cm_le′', cm_c4_prime: 'Cm_c/4′',
+  cl_prime_uniform: 'Cl′ uniform', cm_le_prime_uniform: 'Cm_le′ uniform', cm_c4_prime_uniform: 'Cm_c/4′ uniform',
+  cd_friction: 'Cd_f', cd_pressure: 'Cd_p', cd_inviscid: 'Cd inviscid',
+  transition: 'x_tr/c', transition_upper: 'x_tr/c upper', transition_lower: 'x_tr/c lower',
+  separation: 'x_sep/c', separation_upper: 'x_sep/c upper', separation_lower: 'x_sep/c lower',
+  flow_angle_deg: 'flow angle (deg)', local_speed: 'q/V_air',
+  wind_u: 'u', wind_w: 'w', x: 'x', altitude: 'altitude', station: 'station',
+  converged: 'converged', iterations: 'iterations', status: 'status', message: 'message',
+};
+const UNITLESS = new Set(['1', 'count', 'index', 'deg', 'V_air', '']);
+
+export function column_label(name, unit) {
+  const symbol = SYMBOLS[name] ?? name;
+  if (/\(/.test(symbol) || unit === undefined || UNITLESS.has(unit)) return symbol;
+  return `${symbol} (${unit})`;
+}
+
+// Several jobs' results on one picture. entries: [{id, label, result}].
+// Single results give Cp curves; polars give their polar curves. Returns
+// {cp: [{id, label, upper, lower}], polar: [{id, label, ...polar_curves}],
+// skipped: [{id, label, reason}]}.
+export function overlay_series(entries) {
+  const out = { cp: [], polar: [], skipped: [] };
+  for (const { id, label, result } of entries) {
+    if (!result || typeof result !== 'object') {
+      out.skipped.push({ id, label, reason: 'no result' });
+    } else if (result.kind === 'polar' && result.table) {
+      out.polar.push({ id, label, ...polar_curves(result.table) });
+    } else if (result.kind === 'flight') {
+      out.skipped.push({ id, label, reason: 'a flight sweep (compare its table instead)' });
+    } else {
+      const cp = cp_curves(result);
+      if (cp) out.cp.push({ id, label, ...cp });
+      else out.skipped.push({ id, label, reason: 'no surface data' });
+    }
+  }
+  return out;
+}
