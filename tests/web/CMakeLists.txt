@@ -15,3 +15,13 @@ set_tests_properties(web_ui PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 240
   LABELS "web")
+
+# The page's pure modules (case builder, schema defaults, plot helpers) in
+# node alone: no browser and no npm packages, so it runs wherever node does.
+add_test(NAME web_unit
+  COMMAND "${SHEARFOIL_NODE}" --test unit.test.mjs
+  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
+set_tests_properties(web_unit PROPERTIES
+  ENVIRONMENT "SHEARFOIL_BIN=$<TARGET_FILE:shearfoil>"
+  TIMEOUT 60
+  LABELS "web")
