@@ -316,7 +316,7 @@ function render_viscous(result) {
   set_value('separation-lower', station_text(separation.lower), separation.lower ?? undefined);
   set_value('coupling-shown', String(viscous.coupling ?? '—') +
     (Number.isFinite(viscous.coupling_iterations) && viscous.coupling_iterations > 0 ? ` (${viscous.coupling_iterations} passes)` : ''));
-  const note = [];
+  const note = ['Cd above is the inviscid surface-pressure integral; the viscous drag (Squire-Young, friction plus pressure) is Cd viscous.'];
   if (viscous.status && viscous.status !== 'ok') note.push(`Boundary layer: ${viscous.status}.`);
   if (viscous.message) note.push(`${viscous.message}.`.replace(/\.\.$/, '.'));
   const element = $('#viscous-note');

@@ -23,7 +23,7 @@ namespace shearfoil::server {
 
 // What a handler is given: the service's parts, the request (its body read in
 // full), the response to fill, and the text of the path's {id} segment (or,
-// for a static file of the page, its asset path "web/app.js"; "" otherwise).
+// for a static file of the page, its asset path "web/app.mjs"; "" otherwise).
 struct route_call {
   const api_context& ctx;
   const httplib::Request& req;
@@ -55,7 +55,7 @@ std::vector<route> operation_routes();   // api_operations.cpp: health, metrics,
 const std::vector<route>& route_table();
 
 // The page's static files: any path outside /v1/ without "..", naming a file
-// embedded under web/ ("/app.js" -> "web/app.js", "/dir/" -> "web/dir/index.html").
+// embedded under web/ ("/app.mjs" -> "web/app.mjs", "/dir/" -> "web/dir/index.html").
 // Not in route_table(): the catch-all is not an OpenAPI path. Label "/{asset}".
 const route& static_file_route();
 std::optional<std::string> static_asset_path(std::string_view path);

@@ -64,7 +64,7 @@ TEST(Api, WebPageAndStaticAssetsWithContentTypes) {
   ASSERT_TRUE(index);
   EXPECT_EQ(index->body, root->body);
   // Whatever else the page ships is served from web/ with its type.
-  for (auto [path, type] : {std::pair{"/app.js", "text/javascript; charset=utf-8"},
+  for (auto [path, type] : {std::pair{"/app.mjs", "text/javascript; charset=utf-8"},
                             std::pair{"/style.css", "text/css; charset=utf-8"}}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r);

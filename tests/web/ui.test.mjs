@@ -7,7 +7,11 @@
 // curves and a table (with the CSV and SVG links), progress and cancel of a
 // long sweep, an uploaded CSV wind field chosen for a station solve with its
 // flow map, an alpha polar drawn as Cl-alpha, and wind-field errors shown next
-// to their fields.
+// to their fields; then the page's modules and schema defaults, two jobs
+// (uniform and sheared) and two polars overlaid from the recent-jobs table,
+// and viscous results: drag, transition, Cf and H beside Cp; the drag polar
+// and separated flight stations (these two skip, saying so, while the
+// server's sweep rows carry no viscous columns).
 // Run: SHEARFOIL_BIN=build/server/shearfoil node --test ui.test.mjs
 // A screenshot of each state and the server's log are kept in
 // tests/web/artifacts/ (not committed).
@@ -583,4 +587,251 @@ test('wind-field values the form or the API refuse are shown next to their field
   await page.waitForFunction(() => /radius/.test(document.querySelector('#wind-plot').textContent));
   await screenshot('wind-errors');
   assert.deepEqual(page_errors, [], 'no script errors on the page');
+});
+
+// ------------------------------------------------------------ modules, defaults, comparison, viscous
+
+test('the page is ES modules served as text/javascript, and its defaults are the case schema\'s', { timeout: 60000 }, async () => {
+  for (const name of ['app.mjs', 'form.mjs', 'case_builder.mjs', 'schema_defaults.mjs', 'results.mjs', 'sweeps.mjs',
+    'windfields.mjs', 'jobs.mjs', 'compare.mjs', 'curves.mjs', 'plot.mjs', 'fields.mjs', 'api.mjs', 'errors.mjs', 'dom.mjs']) {
+    const response = await fetch(`${base_url}/${name}`);
+    assert.equal(response.status, 200, `/${name}`);
+    assert.match(response.headers.get('content-type'), /^text\/javascript/, `/${name}`);
+  }
+  assert.match(await (await fetch(`${base_url}/`)).text(), /<script type="module" src="\/app\.mjs">/);
+
+  await fresh_form();
+  await page.waitForSelector('#case-form[data-defaults^="schema:"]');
+  const schema = await api_json('/v1/schema/case');
+  const d = schema.definitions;
+  const expected = {
+    '#panels': String(schema.properties.panels.default),
+    '#control-point': String(schema.properties.control_point.default),
+    '#onset-speed': String(d.speed.default),
+    '#domain-size': String(schema.properties.domain.properties.size.default),
+    '#domain-grid': String(schema.properties.domain.properties.grid.default),
+    '#iteration-max': String(schema.properties.iteration.properties.max.default),
+    '#iteration-tolerance': String(schema.properties.iteration.properties.tolerance.default),
+    '#ncrit': String(schema.properties.viscous.properties.ncrit.default),
+    '#coupling': schema.properties.viscous.properties.coupling.default,
+    '#reference-kind': schema.properties.reference.default,
+    '#naca-te': d.naca_trailing_edge.default,
+    '#interpolation': d.onset_wind_field.properties.interpolation.default,
+    '#station-model': d.onset_wind_field.properties.model.default,
+  };
+  for (const [selector, value] of Object.entries(expected)) assert.equal(await page.inputValue(selector), value, selector);
+  assert.equal(await page.isChecked('#flight-compare'), d.sweep_flight.properties.compare_uniform.default);
+  // The Defaults button (a form reset) restores the schema's values.
+  await page.fill('#panels', '60');
+  await page.click('#reset-defaults');
+  assert.equal(await page.inputValue('#panels'), expected['#panels']);
+  assert.deepEqual(page_errors, [], 'no script errors on the page');
+});
+
+// Picks jobs in the recent-jobs table for comparison, then compares them.
+async function compare_jobs(ids) {
+  await page.click('#refresh-jobs');
+  for (const id of ids) {
+    const box = page.locator(`#jobs tbody tr[data-id="${id}"] input.compare-pick`);
+    await box.waitFor();
+    await box.check();
+  }
+  await page.click('#compare-jobs');
+  await page.waitForSelector(`#compare-section[data-jobs="${ids.join(',')}"]`);
+}
+
+test('two jobs picked from recent jobs are overlaid: a uniform and a sheared Cp with a legend', { timeout: 120000 }, async () => {
+  await fresh_form();
+  const uniform = await submit_and_wait();
+  assert.equal(uniform.state, 'succeeded', uniform.status_text);
+  const uniform_id = await page.getAttribute('.result-panel', 'data-job');
+  await page.selectOption('#onset-type', 'linear_shear');
+  await page.fill('#onset-shear', '0.5');
+  const sheared = await submit_and_wait();
+  assert.equal(sheared.state, 'succeeded', sheared.status_text);
+  assert.deepEqual(sheared.submitted.onset, { type: 'linear_shear', speed: 1, shear: 0.5 });
+  const sheared_id = await page.getAttribute('.result-panel', 'data-job');
+
+  await compare_jobs([uniform_id, sheared_id]);
+  const results = {};
+  for (const id of [uniform_id, sheared_id]) results[id] = await api_json(`/v1/jobs/${encodeURIComponent(id)}/result`);
+  // One solid upper and one dashed lower curve per job, every surface point drawn.
+  for (const id of [uniform_id, sheared_id]) {
+    const upper = await polylines(`#compare-cp-plot polyline.upper[data-job="${id}"]`);
+    const lower = await polylines(`#compare-cp-plot polyline.lower.dashed[data-job="${id}"]`);
+    assert.equal(upper.length, 1, `job ${id}: one upper curve`);
+    assert.equal(lower.length, 1, `job ${id}: one lower curve`);
+    assert.equal(upper[0].length, results[id].surface.upper.x.length);
+    assert.equal(lower[0].length, results[id].surface.lower.x.length);
+  }
+  // Each job in its own colour, and the curves are not the same: shear
+  // raises the suction peak (the sheared Cl is the larger).
+  const colour = (id) => page.$eval(`#compare-cp-plot polyline.upper[data-job="${id}"]`, (e) => getComputedStyle(e).stroke);
+  assert.notEqual(await colour(uniform_id), await colour(sheared_id));
+  assert.ok(results[sheared_id].cl > results[uniform_id].cl * 1.05,
+    `sheared Cl ${results[sheared_id].cl}, uniform ${results[uniform_id].cl}`);
+  const [uniform_upper] = await polylines(`#compare-cp-plot polyline.upper[data-job="${uniform_id}"]`);
+  const [sheared_upper] = await polylines(`#compare-cp-plot polyline.upper[data-job="${sheared_id}"]`);
+  const peak = (line) => Math.min(...line.map(([, y]) => y));  // screen y: the highest -Cp is the smallest y
+  assert.ok(peak(sheared_upper) < peak(uniform_upper), 'the sheared suction peak is drawn higher');
+  // The legend names both jobs by their one-line descriptions.
+  const legend = await page.$$eval('#compare-legend li', (items) => items.map((li) => [li.dataset.job, li.textContent]));
+  const jobs = (await api_json('/v1/jobs?limit=20')).jobs;
+  const described = (id) => jobs.find((j) => String(j.id) === String(id)).description;
+  assert.deepEqual(legend, [[uniform_id, `Job ${uniform_id}: ${described(uniform_id)}`], [sheared_id, `Job ${sheared_id}: ${described(sheared_id)}`]]);
+  assert.match(described(uniform_id), /uniform/);
+  assert.match(described(sheared_id), /shear/);
+  assert.equal(await page.isVisible('#compare-polar-pair'), false, 'no polar in the comparison');
+  await screenshot('compare-cp');
+  await page.click('#compare-clear');
+  assert.equal(await page.isVisible('#compare-section'), false);
+  assert.equal(await page.locator('#jobs input.compare-pick:checked').count(), 0);
+});
+
+test('two polars are overlaid as Cl-α and Cm-α; the polar table has symbol and unit headers', { timeout: 120000 }, async () => {
+  const ids = [];
+  for (const onset of ['uniform', 'linear_shear']) {
+    await fresh_form();
+    await page.selectOption('#sweep-type', 'polar');
+    if (onset !== 'uniform') await page.selectOption('#onset-type', onset);
+    await page.selectOption('#sweep-type', 'polar');
+    await page.fill('#polar-from', '-2');
+    await page.fill('#polar-to', '6');
+    await page.fill('#polar-step', '2');
+    const { state, status_text } = await submit_and_wait();
+    assert.equal(state, 'succeeded', status_text);
+    ids.push(await page.getAttribute('.result-panel', 'data-job'));
+  }
+  // The table of the last polar: symbols and units.
+  const headers = await page.$$eval('#sweep-table thead th', (cells) => cells.map((c) => c.textContent));
+  assert.deepEqual(headers.slice(0, 5), ['α (deg)', 'Cl', 'Cd', 'Cm_le', 'Cm_c/4']);
+  assert.match(await page.textContent('#sweep-legend'), /Cm_le[\s\S]*Cm_c\/4/);
+
+  await compare_jobs(ids);
+  for (const id of ids) {
+    const table = await api_json(`/v1/jobs/${encodeURIComponent(id)}/table`);
+    const lift = await polylines(`#compare-cl-plot polyline[data-job="${id}"]`);
+    assert.equal(lift.length, 1);
+    assert.equal(lift[0].length, table.rows.length);
+    // Cm_le solid and Cm_c/4 dashed for each polar.
+    assert.equal(await page.locator(`#compare-cm-plot polyline:not(.dashed)[data-job="${id}"]`).count(), 1);
+    assert.equal(await page.locator(`#compare-cm-plot polyline.dashed[data-job="${id}"]`).count(), 1);
+  }
+  assert.equal(await page.isVisible('#compare-cp-figure'), false, 'no single case in the comparison');
+  assert.equal(await page.locator('#compare-legend li').count(), 2);
+  await screenshot('compare-polar');
+  await page.click('#compare-clear');
+});
+
+test('a viscous case shows its drag, transition and separation, and Cf and H beside Cp', { timeout: 120000 }, async () => {
+  await fresh_form();
+  assert.equal(await page.isVisible('#reynolds'), false, 'the viscous fields show when asked for');
+  await page.check('#viscous-on');
+  assert.equal(await page.isVisible('#reynolds'), true);
+  await page.fill('#reynolds', '3000000');
+  await page.fill('#naca-code', '0012');
+  await page.fill('#panels', '160');
+  const { submitted, state, status_text } = await submit_and_wait();
+  assert.equal(state, 'succeeded', status_text);
+  assert.deepEqual(submitted.viscous, { reynolds: 3e6, ncrit: 9, coupling: 'displacement' });
+  const job_id = await page.getAttribute('.result-panel', 'data-job');
+  const result = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/result`);
+  const viscous = result.viscous;
+  assert.ok(viscous && viscous.upper && viscous.lower, 'the result has boundary layers');
+
+  // The numbers shown are the result's.
+  const cd = await shown_number('#cd-viscous');
+  assert.ok(Math.abs(cd.value - viscous.cd) <= 0.5 * 10 ** -cd.decimals + 1e-12, `page ${cd.text}, API ${viscous.cd}`);
+  assert.ok(viscous.cd > 0.003 && viscous.cd < 0.012, `NACA 0012 at 4°, Re 3e6: Cd ${viscous.cd}`);
+  const friction = await shown_number('#cd-friction');
+  assert.ok(Math.abs(friction.value - viscous.cd_friction) <= 0.5 * 10 ** -friction.decimals + 1e-12);
+  const shown_transition = (await page.textContent('#transition-upper')).trim();
+  assert.equal(shown_transition, `x/c ${viscous.transition.upper.toFixed(3)}`);
+
+  // Cf and H on both surfaces, every finite station drawn, transition lines where the result puts them.
+  await page.waitForSelector('#cf-plot polyline.upper');
+  for (const [plot, key] of [['#cf-plot', 'cf'], ['#h-plot', 'h']]) {
+    for (const side of ['upper', 'lower']) {
+      const lines = await polylines(`${plot} polyline.series.${side}`);
+      const drawn = lines.reduce((n, line) => n + line.length, 0);
+      const finite = viscous[side][key].filter((v, k) => Number.isFinite(v) && Number.isFinite(viscous[side].x[k])).length;
+      assert.equal(drawn, finite, `${plot} ${side}: ${drawn} points drawn, ${finite} stations`);
+      const line_x = Number(await page.getAttribute(`${plot} line.transition-line.${side}`, 'data-x'));
+      assert.equal(line_x, viscous.transition[side]);
+    }
+  }
+  // Cf in the plot is the result's: the upper curve's highest point (screen
+  // y smallest) is at the station of the largest Cf.
+  const [cf_upper] = await polylines('#cf-plot polyline.series.upper');
+  const cf = viscous.upper.cf.filter(Number.isFinite);
+  const k_page = cf_upper.reduce((best, p, k) => (p[1] < cf_upper[best][1] ? k : best), 0);
+  assert.equal(cf[k_page], Math.max(...cf));
+  assert.equal(await page.isVisible('#cp-plot'), true, 'Cp stays on the page');
+  await screenshot('viscous');
+
+  // An inviscid case hides the viscous views again.
+  await page.uncheck('#viscous-on');
+  const inviscid = await submit_and_wait();
+  assert.equal(inviscid.state, 'succeeded', inviscid.status_text);
+  assert.equal(inviscid.submitted.viscous, undefined);
+  assert.equal(await page.isVisible('#bl-plots'), false);
+  assert.equal(await page.isVisible('#viscous-values'), false);
+});
+
+test('a viscous polar draws the drag polar Cl-Cd and Cl/Cd when its rows carry viscous drag', { timeout: 120000 }, async (t) => {
+  await fresh_form();
+  await page.check('#viscous-on');
+  await page.fill('#naca-code', '0012');
+  await page.selectOption('#sweep-type', 'polar');
+  await page.fill('#polar-from', '-4');
+  await page.fill('#polar-to', '8');
+  await page.fill('#polar-step', '2');
+  const { submitted, state, status_text } = await submit_and_wait();
+  assert.equal(state, 'succeeded', status_text);
+  assert.equal(submitted.viscous.reynolds, 1e6);
+  const job_id = await page.getAttribute('.result-panel', 'data-job');
+  const table = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/table`);
+  if (!table.columns.includes('cd_friction')) {
+    t.skip(`the server's polar rows carry no viscous drag yet (columns: ${table.columns.join(', ')})`);
+    return;
+  }
+  await page.waitForSelector('#sweep-drag-plot polyline.series');
+  const cd = table.columns.indexOf('cd'), cl = table.columns.indexOf('cl');
+  const usable = table.rows.filter((row) => Number.isFinite(row[cd]) && Number.isFinite(row[cl]));
+  const drag = (await polylines('#sweep-drag-plot polyline.series')).flat();
+  assert.equal(drag.length, usable.length);
+  // The drag polar's x is Cd: the least drag is drawn furthest left.
+  const least = usable.reduce((best, row) => (row[cd] < best[cd] ? row : best));
+  const k_left = drag.reduce((best, p, k) => (p[0] < drag[best][0] ? k : best), 0);
+  assert.equal(usable[k_left][cd], least[cd]);
+  const ratio = (await polylines('#sweep-ld-plot polyline.series')).flat();
+  assert.equal(ratio.length, usable.filter((row) => row[cd] > 0).length);
+  assert.match(await page.textContent('#sweep-legend'), /Cl\/Cd/);
+  await screenshot('viscous-polar');
+});
+
+test('a viscous flight flags the stations whose boundary layer separated, on the table and the plot', { timeout: 120000 }, async (t) => {
+  await fresh_form();
+  await page.selectOption('#onset-type', 'wind_field');
+  await page.selectOption('#sweep-type', 'flight');
+  await page.check('#viscous-on');
+  await page.fill('#alpha', '12');
+  await page.fill('#flight-count', '5');
+  await page.fill('#flight-altitudes', '250');
+  await page.fill('#domain-grid', '21');
+  const { submitted, state, status_text } = await submit_and_wait();
+  assert.equal(state, 'succeeded', status_text);
+  assert.ok(submitted.viscous, 'the flight is viscous');
+  const job_id = await page.getAttribute('.result-panel', 'data-job');
+  const table = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/table`);
+  const separation_columns = table.columns.filter((name) => name === 'separation' || name.startsWith('separation_'));
+  if (separation_columns.length === 0) {
+    t.skip(`the server's flight rows carry no separation yet (columns: ${table.columns.join(', ')})`);
+    return;
+  }
+  const indices = separation_columns.map((name) => table.columns.indexOf(name));
+  const separated = table.rows.map((row) => indices.some((k) => row[k] !== null && row[k] !== undefined && row[k] !== false && row[k] !== ''));
+  const rows = await page.$$eval('#sweep-table tbody tr', (trs) => trs.map((tr) => tr.classList.contains('separated-row')));
+  assert.deepEqual(rows, separated);
+  assert.equal(await page.locator('#sweep-cl-plot circle.separation-flag').count(), separated.filter(Boolean).length);
 });
