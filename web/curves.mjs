@@ -79,20 +79,30 @@ export function polar_curves(table) {
   return out;
 }
 
-// Whether a table value says "the layer separated here": an x/c (a number),
-// true, or a non-empty text or list (e.g. "upper 0.93").
+// Separation at or behind this x/c is trailing-edge separation, reported
+// but not stall (schema/result.schema.json, viscous.status "separated":
+// "a surface separates ahead of x/c = 0.9").
+export const STALL_SEPARATION_X = 0.9;
+
+// Whether a table value says "the layer separated ahead of the trailing
+// edge": an x/c below STALL_SEPARATION_X, true, a text naming such an x/c
+// or saying "separated", or an object or list holding one ({upper, lower}).
 function separated_value(value) {
   if (value === null || value === undefined || value === false) return false;
-  if (typeof value === 'number') return Number.isFinite(value);
-  if (typeof value === 'string') return value.trim() !== '' && value.trim() !== 'none';
+  if (value === true) return true;
+  if (typeof value === 'number') return Number.isFinite(value) && value < STALL_SEPARATION_X;
+  if (typeof value === 'string') {
+    if (/\bseparated\b|\bstall/i.test(value)) return true;
+    return (value.match(/-?\d+(?:\.\d+)?(?:e-?\d+)?/gi) || []).map(Number).some((x) => x < STALL_SEPARATION_X);
+  }
   if (Array.isArray(value)) return value.some(separated_value);
   if (typeof value === 'object') return Object.values(value).some(separated_value);
-  return Boolean(value);
+  return false;
 }
 
-// Which rows of a sweep table have a separated layer: any column named
-// "separation" or "separation_*" that holds a value, or a row status
-// "separated". An array of booleans, one per row, or null when the table
+// Which rows of a sweep table have a layer separated ahead of the trailing
+// edge (stall): any column named "separation" or "separation_*" whose value
+// says so, or a row status "separated". An array of booleans, one per row, or null when the table
 // carries no separation information at all.
 export function separated_rows(table) {
   if (!table || !Array.isArray(table.columns)) return null;
@@ -103,6 +113,17 @@ export function separated_rows(table) {
   const columns = names.map((name) => raw_column(table, name));
   return table.rows.map((_, i) => columns.some((values) => separated_value(values[i])) ||
     Boolean(status && status[i] === 'separated'));
+}
+
+// A table cell's text: numbers to 5 significant digits, booleans yes/no,
+// missing values a dash, {upper, lower} objects as "upper 0.93, lower —".
+export function cell_text(value) {
+  if (typeof value === 'number') return Number.isInteger(value) ? String(value) : String(Number(value.toPrecision(5)));
+  if (typeof value === 'boolean') return value ? 'yes' : 'no';
+  if (value === null || value === undefined) return '—';
+  if (Array.isArray(value)) return value.map(cell_text).join(', ');
+  if (typeof value === 'object') return Object.entries(value).map(([k, v]) => `${k} ${cell_text(v)}`).join(', ');
+  return String(value);
 }
 
 // Column headers with symbols and units, as airfoil tables print them.

@@ -6,7 +6,7 @@
 import { $ } from './dom.mjs';
 import { link_href } from './api.mjs';
 import { short_number, svg_element, view_size, clear_svg, nice_ticks, draw_axes, finite_runs, run_points } from './plot.mjs';
-import { column, column_label, polar_curves, separated_rows } from './curves.mjs';
+import { cell_text, column, column_label, polar_curves, separated_rows, STALL_SEPARATION_X } from './curves.mjs';
 
 // Curves on a linear frame: series [{xs, ys, cls, dashed, markers, flags,
 // job}], split at
@@ -96,7 +96,7 @@ function render_flight(table, legend, flags) {
     legend.push(legend_item(cls, false, `altitude ${label}`));
   });
   if (table.columns.includes('cl_prime_uniform')) legend.push(legend_item('series-neutral', true, 'uniform centre wind (no shear)'));
-  if (flags && flags.some(Boolean)) legend.push(legend_item('separation-swatch', false, 'boundary layer separated (ringed)'));
+  if (flags && flags.some(Boolean)) legend.push(legend_item('separation-swatch', false, `layer separated ahead of x/c ${STALL_SEPARATION_X} (ringed)`));
   const x_title = `x (${length})`;
   let curves = draw_curves($('#sweep-cl-plot'), x_title, 'Cl′', lift);
   curves += draw_curves($('#sweep-cm-plot'), x_title, 'Cm_le′', moment);
@@ -124,7 +124,7 @@ function render_polar(table, legend, flags, viscous_case) {
     $('#sweep-viscous-note').textContent = 'This polar\'s rows carry no viscous drag (no cd_friction or cd_pressure ' +
       'column), so its Cd is the inviscid one and no drag polar is drawn; single viscous cases show their drag.';
   }
-  if (flags && flags.some(Boolean)) legend.push(legend_item('separation-swatch', false, 'boundary layer separated (ringed)'));
+  if (flags && flags.some(Boolean)) legend.push(legend_item('separation-swatch', false, `layer separated ahead of x/c ${STALL_SEPARATION_X} (ringed)`));
   $('#sweep-heading').textContent = `α polar: ${table.rows.length} angles`;
   $('#sweep-cl-caption').textContent = 'Lift coefficient against the angle of attack (Cl–α).';
   $('#sweep-cm-caption').textContent = 'Moment coefficients about the leading edge (Cm_le) and the quarter chord (Cm_c/4) against α.';
@@ -151,13 +151,13 @@ export function render_sweep(job_id, result, kind, links) {
   else if (result.status && result.status !== 'ok') notes.push(`Status ${result.status}${result.message ? `: ${result.message}` : ''}.`);
   if (failed > 0) notes.push(`${failed} of ${table.rows.length} solves failed; their rows are marked and their numbers left empty.`);
   const separated = flags ? flags.filter(Boolean).length : 0;
-  if (separated > 0) notes.push(`${separated} of ${table.rows.length} ${kind === 'flight' ? 'stations' : 'angles'} have a separated boundary layer (ringed on the plot, marked in the table).`);
+  if (separated > 0) notes.push(`${separated} of ${table.rows.length} ${kind === 'flight' ? 'stations' : 'angles'} have a boundary layer separated ahead of x/c ${STALL_SEPARATION_X}, i.e. stalled (ringed on the plot, marked in the table).`);
   $('#result-note').textContent = notes.join(' ');
 }
 
 // The table as the API gives it: headers with symbols and units ("α
 // (deg)", "Cm_c/4", "x (ft)"), numbers to 5 significant digits (the CSV has
-// them all), failed rows and rows with a separated layer marked.
+// them all), failed rows and rows with a stalled layer marked.
 function render_table(table, flags) {
   const units = table.units || {};
   const head = document.createElement('tr');
@@ -178,10 +178,7 @@ function render_table(table, flags) {
     }
     for (const value of values) {
       const cell = document.createElement('td');
-      if (typeof value === 'number') cell.textContent = Number.isInteger(value) ? String(value) : String(Number(value.toPrecision(5)));
-      else if (typeof value === 'boolean') cell.textContent = value ? 'yes' : 'no';
-      else if (value === null || value === undefined) cell.textContent = '—';
-      else cell.textContent = String(value);
+      cell.textContent = cell_text(value);
       row.append(cell);
     }
     return row;

@@ -829,8 +829,10 @@ test('a viscous flight flags the stations whose boundary layer separated, on the
     t.skip(`the server's flight rows carry no separation yet (columns: ${table.columns.join(', ')})`);
     return;
   }
-  const indices = separation_columns.map((name) => table.columns.indexOf(name));
-  const separated = table.rows.map((row) => indices.some((k) => row[k] !== null && row[k] !== undefined && row[k] !== false && row[k] !== ''));
+  // Stall: separation ahead of x/c 0.9 (the result schema's rule), read
+  // here from the API's table by the page's own reader of such values.
+  const { separated_rows } = await import('../../web/curves.mjs');
+  const separated = separated_rows(table);
   const rows = await page.$$eval('#sweep-table tbody tr', (trs) => trs.map((tr) => tr.classList.contains('separated-row')));
   assert.deepEqual(rows, separated);
   assert.equal(await page.locator('#sweep-cl-plot circle.separation-flag').count(), separated.filter(Boolean).length);

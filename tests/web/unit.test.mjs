@@ -215,16 +215,27 @@ test('the polar views: Cl-α and moments always, the drag polar and Cl/Cd only w
   assert.ok(Number.isNaN(v.cl_cd[2]), 'no Cl/Cd without a drag number');
 });
 
-test('separated_rows reads separation columns and statuses; a table without them says nothing', () => {
+test('separated_rows flags rows whose layer separates ahead of x/c 0.9 (stall), not trailing-edge separation', () => {
+  assert.equal(curves.STALL_SEPARATION_X, 0.9);
   assert.equal(curves.separated_rows({ columns: ['x', 'cl_prime', 'status'], rows: [[0, 1, 'ok']] }), null);
-  const by_column = { columns: ['x', 'separation', 'status'], rows: [[0, null, 'ok'], [1, 0.93, 'ok'], [2, 0.41, 'ok']] };
-  assert.deepEqual(curves.separated_rows(by_column), [false, true, true]);
-  const by_side = { columns: ['alpha_deg', 'separation_upper', 'separation_lower'], rows: [[0, null, null], [12, 0.6, null], [-8, null, 0.7]] };
+  const by_column = { columns: ['x', 'separation', 'status'], rows: [[0, null, 'ok'], [1, 0.93, 'ok'], [2, 0.41, 'ok'], [3, 0.8999, 'ok'], [4, 0.9, 'ok']] };
+  assert.deepEqual(curves.separated_rows(by_column), [false, false, true, true, false]);
+  const by_side = { columns: ['alpha_deg', 'separation_upper', 'separation_lower'], rows: [[0, 0.99, 1], [12, 0.6, null], [-8, null, 0.7]] };
   assert.deepEqual(curves.separated_rows(by_side), [false, true, true]);
-  const as_object = { columns: ['x', 'separation'], rows: [[0, { upper: null, lower: null }], [1, { upper: 0.8, lower: null }]] };
+  const as_object = { columns: ['x', 'separation'], rows: [[0, { upper: 0.998, lower: null }], [1, { upper: 0.35, lower: 0.999 }]] };
   assert.deepEqual(curves.separated_rows(as_object), [false, true]);
+  const as_text = { columns: ['x', 'separation'], rows: [[0, ''], [1, 'upper 0.42'], [2, 'upper 0.97'], [3, true]] };
+  assert.deepEqual(curves.separated_rows(as_text), [false, true, false, true]);
   const by_status = { columns: ['x', 'status'], rows: [[0, 'ok'], [1, 'separated']] };
   assert.deepEqual(curves.separated_rows(by_status), [false, true]);
+});
+
+test('table cells print numbers to 5 digits and {upper, lower} pairs by side', () => {
+  assert.equal(curves.cell_text(0.123456789), '0.12346');
+  assert.equal(curves.cell_text(12), '12');
+  assert.equal(curves.cell_text(null), '—');
+  assert.equal(curves.cell_text(false), 'no');
+  assert.equal(curves.cell_text({ upper: 0.2039303, lower: null }), 'upper 0.20393, lower —');
 });
 
 test('column headers carry symbols and units', () => {
