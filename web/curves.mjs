@@ -72,7 +72,9 @@ export function polar_curves(table) {
     viscous: has_viscous_drag(table),
   };
   if (out.viscous) {
-    const cd = column(table, 'cd') || [];
+    // The viscous drag: cd_viscous when the rows name it so (then cd is
+    // the inviscid one), else cd.
+    const cd = column(table, 'cd_viscous') || column(table, 'cd') || [];
     out.cd = cd;
     out.cl_cd = cl.map((v, i) => (Number.isFinite(v) && cd[i] > 0 ? v / cd[i] : Number.NaN));
   }
@@ -101,23 +103,34 @@ function separated_value(value) {
 }
 
 // Which rows of a sweep table have a layer separated ahead of the trailing
-// edge (stall): any column named "separation" or "separation_*" whose value
-// says so, or a row status "separated". An array of booleans, one per row, or null when the table
+// edge (stall): a boolean column "separated" when the table has one (the
+// solver's verdict); otherwise any column named "separation" or
+// "separation_*" whose value says so; and a row status "separated". An array of booleans, one per row, or null when the table
 // carries no separation information at all.
 export function separated_rows(table) {
   if (!table || !Array.isArray(table.columns)) return null;
   const names = table.columns.filter((name) => name === 'separation' || name.startsWith('separation_'));
   const status = raw_column(table, 'status');
   const statuses_say = status && status.some((s) => s === 'separated');
+  // A boolean "separated" column is the solver's own verdict: it wins.
+  const verdict = raw_column(table, 'separated');
+  if (verdict) return verdict.map((v, i) => v === true || Boolean(status && status[i] === 'separated'));
   if (names.length === 0 && !statuses_say) return null;
   const columns = names.map((name) => raw_column(table, name));
   return table.rows.map((_, i) => columns.some((values) => separated_value(values[i])) ||
     Boolean(status && status[i] === 'separated'));
 }
 
-// A table cell's text: numbers to 5 significant digits, booleans yes/no,
-// missing values a dash, {upper, lower} objects as "upper 0.93, lower —".
+// Below this magnitude a table value is zero to round-off (Cl at 0° of a
+// symmetric section is ~1e-15): printed as 0. No coefficient, position or
+// wind the page shows is meaningful that small.
+const ROUND_OFF = 1e-12;
+
+// A table cell's text: numbers to 5 significant digits (round-off as 0),
+// booleans yes/no, missing values a dash, {upper, lower} objects as "upper
+// 0.93, lower —".
 export function cell_text(value) {
+  if (typeof value === 'number' && Math.abs(value) < ROUND_OFF) return '0';
   if (typeof value === 'number') return Number.isInteger(value) ? String(value) : String(Number(value.toPrecision(5)));
   if (typeof value === 'boolean') return value ? 'yes' : 'no';
   if (value === null || value === undefined) return '—';
@@ -133,7 +146,8 @@ const SYMBOLS = {
   cl_prime_uniform: 'Cl′ uniform', cm_le_prime_uniform: 'Cm_le′ uniform', cm_c4_prime_uniform: 'Cm_c/4′ uniform',
   cd_friction: 'Cd_f', cd_pressure: 'Cd_p', cd_inviscid: 'Cd inviscid',
   transition: 'x_tr/c', transition_upper: 'x_tr/c upper', transition_lower: 'x_tr/c lower',
-  separation: 'x_sep/c', separation_upper: 'x_sep/c upper', separation_lower: 'x_sep/c lower',
+  separation: 'x_sep/c', separation_upper: 'x_sep/c upper', separation_lower: 'x_sep/c lower', separated: 'stalled',
+  cd_viscous: 'Cd',
   flow_angle_deg: 'flow angle (deg)', local_speed: 'q/V_air',
   wind_u: 'u', wind_w: 'w', x: 'x', altitude: 'altitude', station: 'station',
   converged: 'converged', iterations: 'iterations', status: 'status', message: 'message',

@@ -796,7 +796,8 @@ test('a viscous polar draws the drag polar Cl-Cd and Cl/Cd when its rows carry v
     return;
   }
   await page.waitForSelector('#sweep-drag-plot polyline.series');
-  const cd = table.columns.indexOf('cd'), cl = table.columns.indexOf('cl');
+  const cd = table.columns.includes('cd_viscous') ? table.columns.indexOf('cd_viscous') : table.columns.indexOf('cd');
+  const cl = table.columns.indexOf('cl');
   const usable = table.rows.filter((row) => Number.isFinite(row[cd]) && Number.isFinite(row[cl]));
   const drag = (await polylines('#sweep-drag-plot polyline.series')).flat();
   assert.equal(drag.length, usable.length);
@@ -824,7 +825,7 @@ test('a viscous flight flags the stations whose boundary layer separated, on the
   assert.ok(submitted.viscous, 'the flight is viscous');
   const job_id = await page.getAttribute('.result-panel', 'data-job');
   const table = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/table`);
-  const separation_columns = table.columns.filter((name) => name === 'separation' || name.startsWith('separation_'));
+  const separation_columns = table.columns.filter((name) => name === 'separated' || name === 'separation' || name.startsWith('separation_'));
   if (separation_columns.length === 0) {
     t.skip(`the server's flight rows carry no separation yet (columns: ${table.columns.join(', ')})`);
     return;

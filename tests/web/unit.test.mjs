@@ -213,6 +213,9 @@ test('the polar views: Cl-α and moments always, the drag polar and Cl/Cd only w
   assert.deepEqual(v.cd.slice(0, 2), [0.006, 0.007]);
   assert.ok(Math.abs(v.cl_cd[0] - 40) < 1e-12 && Math.abs(v.cl_cd[1] - 100) < 1e-12);
   assert.ok(Number.isNaN(v.cl_cd[2]), 'no Cl/Cd without a drag number');
+  // Rows that name the viscous drag cd_viscous keep cd for the inviscid one.
+  const named = { columns: ['alpha_deg', 'cl', 'cd', 'cd_viscous', 'cd_friction'], rows: [[0, 0.24, 0.0001, 0.006, 0.005]] };
+  assert.deepEqual(curves.polar_curves(named).cd, [0.006]);
 });
 
 test('separated_rows flags rows whose layer separates ahead of x/c 0.9 (stall), not trailing-edge separation', () => {
@@ -228,10 +231,15 @@ test('separated_rows flags rows whose layer separates ahead of x/c 0.9 (stall), 
   assert.deepEqual(curves.separated_rows(as_text), [false, true, false, true]);
   const by_status = { columns: ['x', 'status'], rows: [[0, 'ok'], [1, 'separated']] };
   assert.deepEqual(curves.separated_rows(by_status), [false, true]);
+  // The solver's boolean verdict wins over the x/c rule.
+  const verdict = { columns: ['x', 'separation_upper', 'separated'], rows: [[0, 0.5, false], [1, 0.95, true], [2, null, null]] };
+  assert.deepEqual(curves.separated_rows(verdict), [false, true, false]);
 });
 
-test('table cells print numbers to 5 digits and {upper, lower} pairs by side', () => {
+test('table cells print numbers to 5 digits, round-off as 0, and {upper, lower} pairs by side', () => {
   assert.equal(curves.cell_text(0.123456789), '0.12346');
+  assert.equal(curves.cell_text(-1.1323407489438608e-15), '0', 'zero to round-off');
+  assert.equal(curves.cell_text(0.00030754), '0.00030754');
   assert.equal(curves.cell_text(12), '12');
   assert.equal(curves.cell_text(null), '—');
   assert.equal(curves.cell_text(false), 'no');
