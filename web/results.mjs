@@ -118,9 +118,9 @@ function draw_history(svg, history, tolerance) {
 }
 
 
-// One boundary-layer quantity along x/c on both surfaces (Cf or H), with a
-// dashed line where each surface's layer turns turbulent and a cross where
-// it separates. Returns the number of curves drawn.
+// One boundary-layer quantity along x/c on both surfaces (Cf or H; upper
+// and lower in Cp's colours), with a dotted line where each surface's layer
+// turns turbulent and a cross where it separates. Returns the number of curves drawn.
 function draw_boundary_layer(svg, result, key, y_title) {
   svg.textContent = '';
   const curves = boundary_layer_curves(result, key);
@@ -164,9 +164,7 @@ function draw_boundary_layer(svg, result, key, y_title) {
       svg.append(mark);
     }
   }
-  draw_legend(svg, frame.left + frame.width - 150, frame.top + 20, [
-    { cls: 'upper', label: 'Upper surface' }, { cls: 'lower', label: 'Lower surface' },
-  ], 142);
+  // No legend box over the curves: the caption names the colours, as Cp's legend does.
   svg.dataset.curves = String(drawn);
   return drawn;
 }

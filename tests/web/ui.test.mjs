@@ -838,3 +838,24 @@ test('a viscous flight flags the stations whose boundary layer separated, on the
   assert.deepEqual(rows, separated);
   assert.equal(await page.locator('#sweep-cl-plot circle.separation-flag').count(), separated.filter(Boolean).length);
 });
+
+test('viscous values the API refuses (Ncrit outside 1..15, Re <= 0) are shown next to their fields', { timeout: 60000 }, async () => {
+  await fresh_form();
+  await page.check('#viscous-on');
+  for (const [selector, value, pointer] of [['#ncrit', '20', '/viscous/ncrit'], ['#reynolds', '-5', '/viscous/reynolds'], ['#xtr-upper', '1.5', '/viscous/xtr_upper']]) {
+    await page.click('#reset-defaults');
+    await page.check('#viscous-on');
+    await page.fill(selector, value);
+    const answered = page.waitForResponse((response) => response.request().method() === 'POST' && new URL(response.url()).pathname === '/v1/jobs');
+    await page.click('#submit');
+    const response = await answered;
+    assert.equal(response.status(), 422, `${selector} = ${value}`);
+    const problem = await response.json();
+    assert.ok(problem.errors.some((e) => e.pointer === pointer), JSON.stringify(problem));
+    const error = page.locator(`.field-error[data-pointer="${pointer}"]`);
+    await error.waitFor({ state: 'visible' });
+    assert.notEqual((await error.textContent()).trim(), '');
+    assert.equal(await page.getAttribute(selector, 'aria-invalid'), 'true');
+  }
+  assert.deepEqual(page_errors, [], 'no script errors on the page');
+});
