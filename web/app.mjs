@@ -81,15 +81,26 @@ async function init() {
   refresh_windfields().catch(() => {});
 
   // The form's defaults come from the contract's schema; Solve waits for
-  // them (an empty field would be left to the server's default anyway).
-  try {
-    const filled = await load_schema_defaults(fetch_case_schema);
-    form.dataset.defaults = `schema:${filled}`;
-  } catch (error) {
-    form.dataset.defaults = 'unavailable';
-    $('#defaults-note').textContent = `The case schema could not be read (${error.message || error}): ` +
-      'empty fields take the server\'s defaults.';
-  }
+  // them (an empty field would be left to the server's default anyway). A
+  // server started with --protect-reads answers 401 until the API token is
+  // given: then the defaults are read again when it is.
+  const read_defaults = async (keep_edits) => {
+    try {
+      const filled = await load_schema_defaults(fetch_case_schema, keep_edits);
+      form.dataset.defaults = `schema:${filled}`;
+      $('#defaults-note').textContent = '';
+    } catch (error) {
+      form.dataset.defaults = 'unavailable';
+      const needs_token = /HTTP 401/.test(String(error.message));
+      $('#defaults-note').textContent = `The case schema could not be read (${error.message || error}): ` +
+        'empty fields take the server\'s defaults.' + (needs_token ? ' This server needs the API token (under "Connection").' : '');
+      if (needs_token) $('#api-token').closest('details').open = true;
+    }
+  };
+  await read_defaults(false);
+  $('#api-token').addEventListener('change', () => {
+    if (form.dataset.defaults === 'unavailable') read_defaults(true).then(() => schedule_form_redraw());
+  });
   remember_units();
   update_visibility();
   schedule_form_redraw();

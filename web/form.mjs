@@ -40,33 +40,34 @@ export function build_case() {
   return build_case_of(read_values(), schema_defaults);
 }
 
-// Sets a control's value and its reset value (the Defaults button is a form
-// reset, which restores these).
-function set_default(element, value) {
+// Sets a control's reset value (the Defaults button is a form reset, which
+// restores it) and, unless keep_edits says to leave what is there, its value.
+function set_default(element, value, keep_edits) {
   if (element.type === 'checkbox') {
     element.defaultChecked = Boolean(value);
-    element.checked = Boolean(value);
+    if (!keep_edits) element.checked = Boolean(value);
   } else if (element.tagName === 'SELECT') {
     for (const option of element.options) option.defaultSelected = option.value === value;
-    element.value = value;
+    if (!keep_edits) element.value = value;
   } else {
     element.defaultValue = value;
-    element.value = value;
+    if (!keep_edits || element.value.trim() === '') element.value = value;
   }
 }
 
 // Fetches the case schema and fills every data-default="schema" control
 // with its default. Resolves to the number of controls filled; on failure
 // the controls stay empty, and an empty field is left out of the case, which
-// the server then fills with the same default.
-export async function load_schema_defaults(fetch_schema) {
+// the server then fills with the same default. keep_edits (a second try,
+// e.g. once an API token is given) fills only the empty inputs.
+export async function load_schema_defaults(fetch_schema, keep_edits = false) {
   const schema = await fetch_schema();
   let filled = 0;
   for (const element of $$('[data-default="schema"]')) {
     const value = control_value(schema_default(schema, element.dataset.pointer));
     if (value === undefined) continue;
     schema_defaults[element.id] = value;
-    set_default(element, value);
+    set_default(element, value, keep_edits);
     filled += 1;
   }
   return filled;

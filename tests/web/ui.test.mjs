@@ -859,3 +859,52 @@ test('viscous values the API refuses (Ncrit outside 1..15, Re <= 0) are shown ne
   }
   assert.deepEqual(page_errors, [], 'no script errors on the page');
 });
+
+test('behind --api-token --protect-reads the form reads its defaults once the token is given, and solves with it', { timeout: 90000 }, async () => {
+  const port = await free_port();
+  const url = `http://127.0.0.1:${port}`;
+  const token = 'web-test-token';
+  let log = '';
+  const guarded = spawn(process.env.SHEARFOIL_BIN, ['serve', '--port', String(port), '--bind', '127.0.0.1',
+    '--db', path.join(work_dir, 'guarded.db'), '--api-token', token, '--protect-reads'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  const keep = (chunk) => { log = (log + chunk.toString()).slice(-20000); };
+  guarded.stdout.on('data', keep);
+  guarded.stderr.on('data', keep);
+  const second = await context.newPage();
+  const errors = [];
+  second.on('pageerror', (error) => errors.push(error.message));
+  try {
+    await wait_until_healthy(url, guarded, SERVER_START_MS);
+    const refused = await fetch(`${url}/v1/schema/case`);
+    assert.equal(refused.status, 401, 'the schema needs the token on this server');
+    await second.goto(`${url}/`);
+    await second.waitForSelector('#case-form[data-defaults="unavailable"]');
+    assert.match(await second.textContent('#defaults-note'), /could not be read[\s\S]*API token/);
+    assert.equal(await second.isVisible('#api-token'), true, 'the Connection box is opened for the token');
+    assert.equal(await second.inputValue('#panels'), '', 'no default repeated by hand');
+    assert.equal(await second.isDisabled('#submit'), false, 'Solve works without the schema (the server fills its defaults)');
+
+    await second.fill('#api-token', token);
+    await second.dispatchEvent('#api-token', 'change');
+    await second.waitForSelector('#case-form[data-defaults^="schema:"]');
+    const schema = await (await fetch(`${url}/v1/schema/case`, { headers: { Authorization: `Bearer ${token}` } })).json();
+    assert.equal(await second.inputValue('#panels'), String(schema.properties.panels.default));
+    assert.equal(await second.textContent('#defaults-note'), '');
+    const posted = second.waitForRequest((request) => request.method() === 'POST' && new URL(request.url()).pathname === '/v1/jobs');
+    await second.click('#submit');
+    assert.equal((await posted).headers().authorization, `Bearer ${token}`);
+    await second.waitForSelector('#status[data-state="succeeded"]', { timeout: 30000 });
+    await second.waitForSelector('#cp-plot polyline.upper');
+    assert.deepEqual(errors, [], 'no script errors on the page');
+  } finally {
+    await second.close();
+    if (guarded.exitCode === null && guarded.signalCode === null) {
+      const exited = new Promise((resolve) => guarded.once('exit', resolve));
+      guarded.kill('SIGTERM');
+      const timer = setTimeout(() => guarded.kill('SIGKILL'), 5000);
+      await exited;
+      clearTimeout(timer);
+    }
+    if (errors.length) console.error(log);
+  }
+});
