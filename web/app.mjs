@@ -64,7 +64,7 @@ async function init() {
   $('#windfield-upload').addEventListener('click', upload_windfield);
   $('#cancel').addEventListener('click', () => cancel_job().catch((error) => show_general_error('Network error', [String(error)])));
   $('#flow-zoom').addEventListener('change', () => { if (shown()) draw_flow(shown().result); });
-  for (const anchor of [$('#table-csv'), $('#plot-svg')]) {
+  for (const anchor of [$('#table-csv'), $('#plot-svg'), $('#bl-csv')]) {
     anchor.addEventListener('click', (event) => open_api_link(event).catch((error) => show_general_error('Network error', [String(error)])));
   }
   $('#dat-file').addEventListener('change', async (event) => {

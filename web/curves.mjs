@@ -147,12 +147,12 @@ const SYMBOLS = {
   cd_friction: 'Cd_f', cd_pressure: 'Cd_p', cd_inviscid: 'Cd inviscid',
   transition: 'x_tr/c', transition_upper: 'x_tr/c upper', transition_lower: 'x_tr/c lower',
   separation: 'x_sep/c', separation_upper: 'x_sep/c upper', separation_lower: 'x_sep/c lower', separated: 'stalled',
-  cd_viscous: 'Cd',
+  cd_viscous: 'Cd viscous', viscous_status: 'layer', coupling: 'coupling',
   flow_angle_deg: 'flow angle (deg)', local_speed: 'q/V_air',
   wind_u: 'u', wind_w: 'w', x: 'x', altitude: 'altitude', station: 'station',
   converged: 'converged', iterations: 'iterations', status: 'status', message: 'message',
 };
-const UNITLESS = new Set(['1', 'count', 'index', 'deg', 'V_air', '']);
+const UNITLESS = new Set(['1', 'count', 'index', 'deg', 'V_air', 'x/c', '']);
 
 export function column_label(name, unit) {
   const symbol = SYMBOLS[name] ?? name;

@@ -5,7 +5,7 @@
 // transition and separation marked) and the viscous drag. render_result is
 // the entry for any result: sweeps go to sweeps.mjs.
 import { $, $$ } from './dom.mjs';
-import { link_href } from './api.mjs';
+import { api_token, link_href } from './api.mjs';
 import { fixed, short_number, svg_element, view_size, clear_svg, nice_ticks, draw_axes, polyline_points,
   draw_legend, finite_runs, run_points } from './plot.mjs';
 import { draw_flow_map } from './fields.mjs';
@@ -203,6 +203,8 @@ export function clear_result(message) {
   $('#result-note').textContent = '';
   $('#viscous-note').textContent = '';
   $('#single-links').hidden = true;
+  $('#bl-csv').hidden = true;
+  bl_probe += 1;
   clear_svg($('#cp-plot'), message);
   clear_svg($('#shape-plot'));
   clear_svg($('#history-plot'));
@@ -248,6 +250,7 @@ function render_single(job_id, result, kind, links) {
   $('#shape-dat').href = link_href(links, 'shape_dat', `${base}/shape.dat`);
   $('#shape-dat').setAttribute('download', `job-${job_id}.dat`);
   $('#single-links').hidden = false;
+  offer_boundary_layer_csv(job_id, result, links);
   set_value('cl', fixed(result.cl, 4), result.cl);
   set_value('cd', fixed(result.cd, 4), result.cd);
   set_value('cm-le', fixed(result.cm_le, 4), result.cm_le);
@@ -289,6 +292,25 @@ function render_single(job_id, result, kind, links) {
   draw_history($('#history-plot'), result.residual_history, tolerance);
   render_viscous(result);
   draw_flow(result);
+}
+
+// The boundary layers as CSV (GET /v1/jobs/{id}/bl?format=csv) for a
+// viscous case, linked only once the server answers for it: a HEAD request
+// first, so a server without the route shows no dead link.
+let bl_probe = 0;
+function offer_boundary_layer_csv(job_id, result, links) {
+  const anchor = $('#bl-csv');
+  anchor.hidden = true;
+  if (!result.viscous) return;
+  const href = link_href(links, 'bl_csv', `/v1/jobs/${encodeURIComponent(job_id)}/bl?format=csv`);
+  const probe = ++bl_probe;
+  const headers = api_token() ? { Authorization: `Bearer ${api_token()}` } : {};
+  fetch(href, { method: 'HEAD', headers, cache: 'no-store' }).then((response) => {
+    if (probe !== bl_probe || !response.ok || !shown() || shown().job_id !== job_id) return;
+    anchor.href = href;
+    anchor.setAttribute('download', `job-${job_id}-bl.csv`);
+    anchor.hidden = false;
+  }).catch(() => {});
 }
 
 // x/c of a transition or separation point, or "none".

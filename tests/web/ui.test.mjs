@@ -908,3 +908,24 @@ test('behind --api-token --protect-reads the form reads its defaults once the to
     if (errors.length) console.error(log);
   }
 });
+
+test('a viscous case links its boundary layers as CSV when the server has the route', { timeout: 90000 }, async (t) => {
+  await fresh_form();
+  await page.check('#viscous-on');
+  const { state, status_text } = await submit_and_wait();
+  assert.equal(state, 'succeeded', status_text);
+  const job_id = await page.getAttribute('.result-panel', 'data-job');
+  const route = `/v1/jobs/${encodeURIComponent(job_id)}/bl?format=csv`;
+  const probe = await fetch(`${base_url}${route}`);
+  if (probe.status === 404) {
+    assert.equal(await page.isVisible('#bl-csv'), false, 'no dead link');
+    t.skip(`this server has no ${route.split('?')[0].replace(job_id, '{id}')} route yet`);
+    return;
+  }
+  assert.equal(probe.status, 200);
+  await page.waitForSelector('#bl-csv:not([hidden])');
+  assert.equal(await page.getAttribute('#bl-csv', 'href'), route);
+  const result = await api_json(`/v1/jobs/${encodeURIComponent(job_id)}/result`);
+  const lines = (await probe.text()).trim().split(/\r?\n/);
+  assert.equal(lines.length - 1, result.viscous.upper.x.length + result.viscous.lower.x.length);
+});
