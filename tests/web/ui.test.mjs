@@ -816,8 +816,10 @@ test('a viscous flight flags the stations whose boundary layer separated, on the
   await page.selectOption('#onset-type', 'wind_field');
   await page.selectOption('#sweep-type', 'flight');
   await page.check('#viscous-on');
-  await page.fill('#alpha', '12');
-  await page.fill('#flight-count', '5');
+  // NACA 2412 at a 15° attitude at 250 ft: near stall, so the burst's
+  // headwind and downdraft move some stations past it and not others.
+  await page.fill('#alpha', '15');
+  await page.fill('#flight-count', '9');
   await page.fill('#flight-altitudes', '250');
   await page.fill('#domain-grid', '21');
   const { submitted, state, status_text } = await submit_and_wait();
@@ -834,9 +836,21 @@ test('a viscous flight flags the stations whose boundary layer separated, on the
   // here from the API's table by the page's own reader of such values.
   const { separated_rows } = await import('../../web/curves.mjs');
   const separated = separated_rows(table);
+  assert.ok(separated.some(Boolean), 'some station stalls at 15°');
+  if (table.columns.includes('separated')) {
+    assert.deepEqual(separated, table.rows.map((row) => row[table.columns.indexOf('separated')] === true), 'the solver\'s verdict');
+  }
   const rows = await page.$$eval('#sweep-table tbody tr', (trs) => trs.map((tr) => tr.classList.contains('separated-row')));
   assert.deepEqual(rows, separated);
-  assert.equal(await page.locator('#sweep-cl-plot circle.separation-flag').count(), separated.filter(Boolean).length);
+  // A ring on the Cl' curve at each stalled station, nowhere else.
+  const [curve] = await polylines('#sweep-cl-plot polyline.series:not(.dashed)');
+  const rings = await page.$$eval('#sweep-cl-plot circle.separation-flag', (cs) => cs.map((c) => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))]));
+  const expected = curve.filter((_, k) => separated[k]);
+  assert.equal(rings.length, expected.length);
+  rings.forEach(([x, y], k) => assert.ok(Math.abs(x - expected[k][0]) < 0.01 && Math.abs(y - expected[k][1]) < 0.01, `ring ${k} at ${x},${y}`));
+  assert.match(await page.textContent('#sweep-legend'), /separated ahead of x\/c 0\.9/);
+  assert.match(await page.textContent('#result-note'), new RegExp(`${separated.filter(Boolean).length} of ${table.rows.length} stations`));
+  await screenshot('viscous-flight');
 });
 
 test('viscous values the API refuses (Ncrit outside 1..15, Re <= 0) are shown next to their fields', { timeout: 60000 }, async () => {
