@@ -366,14 +366,25 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
     // Cancel at once: on an idle machine the iteration (Anderson mixing) can reach
     // its tolerance within 300 ms, and the job then succeeds before the cancel.
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // Polled on one open connection: a new one per poll would fork a server
+    // process each time, and on a busy machine that alone adds tens of ms.
+    PGconn* poll = PQconnectdb(uri.c_str());
+    ASSERT_EQ(PQstatus(poll), CONNECTION_OK) << PQerrorMessage(poll);
+    const std::string query = "SELECT status FROM jobs WHERE id = " + id;
+    auto status_now = [&] {
+      PGresult* q = PQexec(poll, query.c_str());
+      std::string out = PQresultStatus(q) == PGRES_TUPLES_OK && PQntuples(q) == 1 ? PQgetvalue(q, 0, 0) : "";
+      PQclear(q);
+      return out;
+    };
     const auto t0 = steady::now();
     auto r = fc.Post(("/v1/jobs/" + id + "/cancel").c_str());
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 202) << r->body;
-    while (sql1(uri, "SELECT status FROM jobs WHERE id = " + id) == "running" &&
-           steady::now() - t0 < std::chrono::seconds(10))
+    while (status_now() == "running" && steady::now() - t0 < std::chrono::seconds(10))
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     const double ms = std::chrono::duration<double, std::milli>(steady::now() - t0).count();
+    PQfinish(poll);
     EXPECT_EQ(sql1(uri, "SELECT status FROM jobs WHERE id = " + id), "canceled");
     // The requirement itself (LISTEN/NOTIFY takes it there in milliseconds;
     // the supervisor's 250 ms poll of the cancel flag is the fallback).
