@@ -506,8 +506,10 @@ panel_geometry make_panels(const airfoil_nodes& a, double control_point) {
     g.cos_t.push_back(dx / l);
     g.sin_t.push_back(dy / l);
     const double off = (j >= a.lower ? control_point : 1.0 - control_point) * l;
-    g.cp_offset.push_back(off);
-    g.control.push_back({p.x + off * dx / l, p.y + off * dy / l});
+    g.collocation_offset.push_back(off);
+    g.collocation.push_back({p.x + off * dx / l, p.y + off * dy / l});
+    g.cp_offset.push_back(0.5 * l);
+    g.control.push_back({0.5 * (p.x + q.x), 0.5 * (p.y + q.y)});
   }
   // A self-crossing contour (e.g. a trailing-edge crossing) is bad geometry.
   for (int i = 0; i < n; ++i)

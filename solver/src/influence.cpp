@@ -40,6 +40,24 @@ influence_matrices control_point_influence(const panel_geometry& g) {
   return m;
 }
 
+Eigen::MatrixXd collocation_tangential_influence(const panel_geometry& g) {
+  const int n = g.size();
+  Eigen::MatrixXd It(n, n);
+  for (int i = 0; i < n; ++i) {
+    const vec2 ti = g.tangent(i), p = g.collocation[i];
+    for (int j = 0; j < n; ++j) {
+      if (i == j) {
+        const double x = g.collocation_offset[i], l = g.length[i];
+        It(i, i) = std::log(x / (l - x));
+        continue;
+      }
+      const vec2 v = source_velocity(g, j, p);
+      It(i, j) = v.x * ti.x + v.y * ti.y;
+    }
+  }
+  return It;
+}
+
 field_influence point_influence(const panel_geometry& g, const std::vector<vec2>& points) {
   const int n = g.size(), k = static_cast<int>(points.size());
   field_influence f{Eigen::MatrixXd(k, n), Eigen::MatrixXd(k, n)};

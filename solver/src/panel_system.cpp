@@ -1,5 +1,5 @@
 // Panel-system stage: RHS1/RHS2/LASTRW of program AIRFOIL, written from
-// eqs. 2.20, 2.21 and 4.8.
+// eqs. 2.20, 2.21 and 4.8, with the deviations described in panel_system.hpp.
 #include "shearfoil/solver/panel_system.hpp"
 
 #include <cmath>
@@ -34,6 +34,24 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
     S(n - 1, n - 1) = -1.0;
   }
   source_lu_.compute(S);
+  // Kutta functional: the signed surface speeds of the two trailing-edge
+  // panels, each extrapolated linearly in arc length from the midpoints of the
+  // last two panels on its side to the trailing edge, summed (eq. 4.8 imposes
+  // the sum at the midpoints themselves). The extrapolation removes the O(l)
+  // difference the two sides' speed gradients make between the midpoints of
+  // the last panels, which at a cusp with loading is first order in 1/N (the
+  // lift that shear adds, symmetric Joukowski, alpha 10, 100 panels: +1.32 %
+  // at the midpoints, +0.67 % extrapolated).
+  {
+    kutta_w_ = Eigen::VectorXd::Zero(n);
+    const double d0 = g.cp_offset[0], d1 = g.length[0] + g.cp_offset[1];
+    const double e0 = g.length[n - 1] - g.cp_offset[n - 1], e1 = g.length[n - 1] + g.length[n - 2] - g.cp_offset[n - 2];
+    const double cl = d0 / (d1 - d0), cu = e0 / (e1 - e0);
+    kutta_w_[0] = 1.0 + cl;
+    kutta_w_[1] = -cl;
+    kutta_w_[n - 1] = 1.0 + cu;
+    kutta_w_[n - 2] = -cu;
+  }
   // Source solution of a unit onset along e_n (normal to the zero-lift line)
   // and its trailing-edge speed sum, for the Kutta-compatible split below.
   {
@@ -41,76 +59,68 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
     for (int i = 0; i < n; ++i) r[i] = -dot(en_, g.normal(i));
     if (cusped_) r[n - 1] = 0.0;
     sigma_normal_ = source_lu_.solve(r);
-    kutta_normal_ = dot(en_, g.tangent(0)) + dot(en_, g.tangent(n - 1)) + (m_.It.row(0) + m_.It.row(n - 1)).dot(sigma_normal_);
+    Eigen::VectorXd t(n);
+    for (int i = 0; i < n; ++i) t[i] = dot(en_, g.tangent(i));
+    kutta_normal_ = kutta_w_.dot(t + m_.It * sigma_normal_);
   }
-  // Vortex normal influence D^n = -I^t; Kutta row: D^t_1j + D^t_Nj = I^n_1j + I^n_Nj.
-  Eigen::MatrixXd D = -m_.It;
-  D.row(n - 1) = m_.In.row(0) + m_.In.row(n - 1);
+  // Vortex normal influence D^n = -I^t at the collocation points (RCP); the
+  // Kutta row is the Kutta functional of D^t = I^n at the midpoints.
+  Eigen::MatrixXd D = -collocation_tangential_influence(g);
+  D.row(n - 1) = kutta_w_.transpose() * m_.In;
   vortex_lu_.compute(D);
   const double rs = source_lu_.rcond(), rv = vortex_lu_.rcond();
   if (!(rs > 1e-15) || !(rv > 1e-15))
     throw std::runtime_error("panel system is singular (reciprocal condition " + std::to_string(std::min(rs, rv)) + ")");
 }
 
-double panel_system::normal_flux_excess(const std::vector<vec2>& v0) const {
-  // Mean normal velocity of the component normal to the zero-lift line, over
-  // the contour. Zero for a uniform onset; non-zero when the onset varies and
-  // the zero-lift line is not along it, because that component alone is not
-  // divergence-free. Vortex panels carry no net flux, so the vortex system
-  // cannot absorb it (its solution then diverges as panels are refined); it is
-  // moved to the source system, which can. The sum of the two right-hand sides
-  // is still -V0 . n, so the boundary condition is unchanged.
-  double flux = 0.0, length = 0.0;
-  for (int i = 0; i < g_.size(); ++i) {
-    flux += dot(v0[i], en_) * dot(en_, g_.normal(i)) * g_.length[i];
-    length += g_.length[i];
-  }
-  return flux / length;
-}
-
-Eigen::VectorXd panel_system::split_sources(const std::vector<vec2>& v0, double& shift) const {
-  const int n = g_.size();
-  Eigen::VectorXd r(n);
-  const double excess = normal_flux_excess(v0);
-  for (int i = 0; i < n; ++i) r[i] = -dot(v0[i], et_) * dot(et_, g_.normal(i)) - excess;
-  if (cusped_) r[n - 1] = 0.0;
-  Eigen::VectorXd sigma = source_lu_.solve(r);
-  // Kutta-compatible split. The part of the onset along the zero-lift line
-  // makes no lift and its flow around the body (sources only, no circulation)
-  // leaves the trailing edge smoothly -- but only when that part is uniform.
-  // When it varies (shear, jets), the source-only flow turns around the
-  // trailing edge with a velocity singularity (r^-1/2 at a cusp, r^-0.47 at
-  // 18 deg), and the vortex system must cancel it through the Kutta row. Two
-  // singular fields, each poorly resolved by constant-strength panels near the
-  // edge, cancel with an O(1) error that does not shrink with refinement
-  // (the Joukowski linear-shear lift increment converged 6-10 % off). So the
-  // non-uniform part's trailing-edge mismatch is removed from the source system
-  // by moving a uniform onset shift * e_n from the vortex system to it, with
-  // shift chosen so that the source flow's two trailing-edge speeds cancel
-  // (their sum is zero). e_n is uniform and divergence-free, so both systems
-  // stay solvable and their sum is still -V0 . n; for a uniform onset shift = 0
-  // and the dissertation's split is unchanged. The mean onset is taken out first
-  // so that a uniform onset keeps exactly the dissertation's split (its own
-  // small discrete Kutta residual is a discretisation error of order 1/N).
+vec2 panel_system::mean_onset(const std::vector<vec2>& v0) const {
   vec2 mean{0.0, 0.0};
   double length = 0.0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < g_.size(); ++i) {
     mean.x += v0[i].x * g_.length[i];
     mean.y += v0[i].y * g_.length[i];
     length += g_.length[i];
   }
-  mean = {mean.x / length, mean.y / length};
-  Eigen::VectorXd rm(n);
-  for (int i = 0; i < n; ++i) rm[i] = -dot(mean, et_) * dot(et_, g_.normal(i));
-  if (cusped_) rm[n - 1] = 0.0;
-  const Eigen::VectorXd sigma_varying = sigma - source_lu_.solve(rm);
-  const auto along = [&](int i) { return dot(v0[i], et_) - dot(mean, et_); };
-  const int a = 0, b = n - 1;
-  const double k = along(a) * dot(et_, g_.tangent(a)) + along(b) * dot(et_, g_.tangent(b)) +
-                   (m_.It.row(a) + m_.It.row(b)).dot(sigma_varying);
+  return {mean.x / length, mean.y / length};
+}
+
+Eigen::VectorXd panel_system::split_sources(const std::vector<vec2>& v0, double& shift) const {
+  const int n = g_.size();
+  // The onset as its contour mean V (uniform) plus the rest, v0 = V + v'.
+  // The source system takes V's component along the zero-lift line (the
+  // dissertation's split, eq. 2.20) and ALL of v'. The vortex system takes
+  // only V's normal component (solve_vortices). Only a uniform field's normal
+  // component lies in the range of the vortex panels' normal velocities at the
+  // collocation points; any other part (v' . e_n is not divergence-free, so its
+  // flux through the contour is not zero) excites a leading-edge odd-even mode
+  // of the vortex strengths (sawtooth of +-0.2 in the surface speed at the
+  // nose, Joukowski, 200 panels, alpha 10, K 0.3), which is what made the lift
+  // that shear adds converge only like 1/N and with the wrong sign of error.
+  // Sources absorb any normal velocity, so v' goes there whole.
+  const vec2 mean = mean_onset(v0);
+  Eigen::VectorXd rm(n), rv(n);
+  for (int i = 0; i < n; ++i) {
+    rm[i] = -dot(mean, et_) * dot(et_, g_.normal(i));
+    rv[i] = -dot({v0[i].x - mean.x, v0[i].y - mean.y}, g_.normal(i));
+  }
+  if (cusped_) rm[n - 1] = rv[n - 1] = 0.0;
+  const Eigen::VectorXd sigma_varying = source_lu_.solve(rv);
+  // Kutta-compatible split. The source-only flow of v' turns around the
+  // trailing edge with a velocity singularity (r^-1/2 at a cusp, r^-0.47 at
+  // 18 deg), which the vortex system would have to cancel through the Kutta
+  // row: two singular fields, each poorly resolved by constant-strength panels
+  // near the edge, cancel with an O(1) error that does not shrink with
+  // refinement. So a uniform onset shift * e_n is moved from the vortex system
+  // to the source system, with shift chosen so that the source flow's two
+  // trailing-edge speeds cancel (their sum is zero). e_n is uniform and
+  // divergence-free, so both systems stay solvable and their sum is still
+  // -V0 . n; for a uniform onset v' = 0, shift = 0, and the split is the
+  // dissertation's.
+  Eigen::VectorXd along(n);
+  for (int i = 0; i < n; ++i) along[i] = dot({v0[i].x - mean.x, v0[i].y - mean.y}, g_.tangent(i));
+  const double k = kutta_w_.dot(along + m_.It * sigma_varying);
   shift = std::abs(kutta_normal_) > 0.0 ? -k / kutta_normal_ : 0.0;
-  sigma += shift * sigma_normal_;
-  return sigma;
+  return source_lu_.solve(rm) + sigma_varying + shift * sigma_normal_;
 }
 
 Eigen::VectorXd panel_system::solve_sources(const std::vector<vec2>& v0) const {
@@ -129,18 +139,21 @@ Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const 
   const int n = g_.size();
   const bool has_extra = !extra.empty();
   Eigen::VectorXd r(n);
-  const double excess = normal_flux_excess(v0);
   double shift = 0.0;  // the uniform onset moved to the source system (split_sources)
   split_sources(v0, shift);
+  const vec2 mean = mean_onset(v0);
   for (int i = 0; i < n - 1; ++i) {
-    r[i] = -(dot(v0[i], en_) - shift) * dot(en_, g_.normal(i)) + excess;
+    r[i] = -(dot(mean, en_) - shift) * dot(en_, g_.normal(i));
     if (has_extra) r[i] -= dot(extra[i], g_.normal(i));
   }
-  // Kutta (eq. 4.8): V_s(1) + V_s(N) = 0 with the full onset velocity.
-  const int a = 0, b = n - 1;
-  double k = dot(v0[a], g_.tangent(a)) + dot(v0[b], g_.tangent(b)) + (m_.It.row(a) + m_.It.row(b)).dot(sigma);
-  if (has_extra) k += dot(extra[a], g_.tangent(a)) + dot(extra[b], g_.tangent(b));
-  r[n - 1] = -k;
+  // Kutta (eq. 4.8, extrapolated to the edge): V_s(1) + V_s(N) = 0 with the
+  // full onset velocity.
+  Eigen::VectorXd vt = m_.It * sigma;
+  for (int i = 0; i < n; ++i) {
+    vt[i] += dot(v0[i], g_.tangent(i));
+    if (has_extra) vt[i] += dot(extra[i], g_.tangent(i));
+  }
+  r[n - 1] = -kutta_w_.dot(vt);
   return vortex_lu_.solve(r);
 }
 

@@ -24,11 +24,15 @@ struct panel_geometry {
   int lower = 0, upper = 0;      // panels on each surface; N = lower + upper
   double control_point = 0.6;    // RCP
   // Per panel j (size N): orientation theta_j = atan2(dy, dx), length l_j,
-  // direction cosines, control point, and the control point's distance from the
-  // panel's start node (RCP*l on the upper surface, (1-RCP)*l on the lower, so
-  // that on both surfaces it sits at RCP from the leading-edge end, as CNTCORD).
-  std::vector<double> theta, length, cos_t, sin_t, cp_offset;
-  std::vector<vec2> control;
+  // direction cosines, the control point (the panel midpoint: where the onset
+  // is sampled, the source system's normal condition is imposed and the
+  // surface speed and Cp are evaluated) and its distance from the panel's start
+  // node (l/2), and the collocation point of the vortex system's normal
+  // condition with its distance from the start node (RCP*l on the upper
+  // surface, (1-RCP)*l on the lower, so that on both surfaces it sits at RCP
+  // from the leading-edge end, as CNTCORD).
+  std::vector<double> theta, length, cos_t, sin_t, cp_offset, collocation_offset;
+  std::vector<vec2> control, collocation;
 
   int size() const { return lower + upper; }
   vec2 normal(int j) const { return {-sin_t[j], cos_t[j]}; }

@@ -8,10 +8,11 @@
 // circulation for gamma > 0; this is I^t = -D^n, D^t = I^n (eq. 3.48).
 //
 // Accuracy: exact integrals of the kernels over flat panels; the self term at a
-// control point is the one-sided limit from outside the body, pi along the
-// normal, and the principal value ln(x/(l - x)) along the tangent (Appendix B),
-// which is why the control point must not sit at mid-panel (RCP = 0.5 makes
-// D_ii^n vanish) and 0.5 < RCP <= 1 is required.
+// point on the panel is the one-sided limit from outside the body, pi along
+// the normal, and the principal value ln(x/(l - x)) along the tangent
+// (Appendix B), which vanishes at mid-panel: the vortex system's collocation
+// points therefore sit at RCP (0.5 < RCP < 1), the control points (sources,
+// surface speed) at mid-panel.
 #pragma once
 
 #include <Eigen/Dense>
@@ -29,6 +30,9 @@ struct influence_matrices {
   Eigen::MatrixXd In, It;
 };
 influence_matrices control_point_influence(const panel_geometry& g);
+// Tangential influence It(i, j) = S_j(k_i) . t_i at the vortex system's
+// collocation points k_i (g.collocation), self term ln(x/(l - x)).
+Eigen::MatrixXd collocation_tangential_influence(const panel_geometry& g);
 
 // Unit-source velocity components at arbitrary points: Su(k, j), Sv(k, j).
 struct field_influence {

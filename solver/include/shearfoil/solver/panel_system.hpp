@@ -6,14 +6,25 @@
 // speed on the two trailing-edge panels (eq. 4.8). Both matrices are LU
 // factorised (partial pivoting) once and reused by every iteration.
 //
-// Deviation from the dissertation, for non-uniform onsets only: a uniform
-// onset along the normal to the zero-lift line is moved from the vortex to the
-// source system so that the source-only flow leaves the trailing edge smoothly
-// (equal trailing-edge speeds); see split_sources(). Without it the two
-// systems carry opposite trailing-edge singularities that constant-strength
-// panels cancel only to O(1), and the lift that linear shear adds converged
-// 4-10 % away from the exact value. Uniform onsets are solved exactly as the
-// dissertation does.
+// Deviations from the dissertation, measured against the exact conformal
+// solutions (tests/solver/test_exact_solutions.cpp, docs/validation.md):
+//  - Points. The source system's normal condition, the onset samples and the
+//    surface speed (Cp) are at the panel midpoints; only the vortex system's
+//    normal condition stays at the collocation points RCP from the
+//    leading-edge end (at the midpoint the vortex self term vanishes and an
+//    odd-even mode is free). The seed evaluates everything at RCP, where the
+//    constant-strength panels' end singularities leave an O(l) error in the
+//    tangential speed: uniform-flow Cl of the symmetric Joukowski at 10 deg,
+//    100 panels, +0.47 % there, -0.02 % at the midpoints.
+//  - Split, for non-uniform onsets only: the vortex system takes only the
+//    normal component of the contour-mean onset (a uniform field, whose normal
+//    component the vortex panels can produce); the rest of the onset goes to
+//    the source system, with a uniform onset along the normal to the zero-lift
+//    line moved with it so that the source-only flow leaves the trailing edge
+//    with equal speeds (split_sources()). Uniform onsets are split exactly as
+//    the dissertation does.
+//  - Kutta: the two trailing-edge speeds are extrapolated to the edge from
+//    the last two panels on each side before they are equated.
 //
 // Unknowns are the seed's sigma/2pi and gamma/2pi.
 #pragma once
@@ -54,9 +65,9 @@ class panel_system {
   Eigen::VectorXd surface_speed(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
                                 const Eigen::VectorXd& gamma, const std::vector<vec2>& extra) const;
 
-  // Mean normal velocity of the onset component normal to the zero-lift line
-  // over the contour (moved from the vortex to the source right-hand side).
-  double normal_flux_excess(const std::vector<vec2>& v0) const;
+  // Length-weighted mean of the onset over the contour (the uniform part
+  // of the split).
+  vec2 mean_onset(const std::vector<vec2>& v0) const;
 
   const influence_matrices& matrices() const { return m_; }
   const panel_geometry& geometry() const { return g_; }
@@ -72,6 +83,7 @@ class panel_system {
   Eigen::PartialPivLU<Eigen::MatrixXd> source_lu_, vortex_lu_;
   vec2 et_, en_;  // unit vectors along and normal to the zero-lift line
   Eigen::VectorXd sigma_normal_;  // sources of a unit onset along en_
+  Eigen::VectorXd kutta_w_;       // weights of the Kutta functional on the surface speeds
   double kutta_normal_ = 0.0;     // their trailing-edge speed sum (Kutta row)
   bool cusped_ = false;
 };
