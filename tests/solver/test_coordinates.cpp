@@ -149,10 +149,22 @@ TEST(CoordinatesNaca, Naca2412CpIsSmooth) {
 
 TEST(CoordinatesJoukowski, SymmetricMatchesBuiltIn) {
   // The seed's symmetric Joukowski section (cusped trailing edge), given by
-  // 81 points a side from the exact map. Measured: Cl within 0.033 %, Cm
-  // within 1e-5 (before: 0.12 %).
+  // 81 points a side from the exact map. Cm within 1e-4 of the built-in
+  // section; Cl against the exact value, since the built-in section (circle
+  // paneling) is now within 2e-4 of it at 100 panels and the two panelings'
+  // own discretisation errors no longer cancel: imported -3.6e-4 / -2.0e-4 /
+  // -1.2e-4 at 100 / 200 / 400 panels (built-in +2.1e-4 / +6.3e-5 / +8.5e-6).
   const joukowski built_in{{-0.092376, 0.0}, 1.092376};
-  expect_same_section(built_in, coordinates{joukowski_points(-0.092376, 0.0, 1.092376, 80)}, 4.0, 5e-4, 1e-4, 1e-9);
+  const coordinates imported{joukowski_points(-0.092376, 0.0, 1.092376, 80)};
+  expect_same_section(built_in, imported, 4.0, 6e-4, 1e-4, 1e-9);  // Cl: the two errors above, added
+  const double exact = shearfoil::testing::JoukowskiExact(-0.092376, 0.0, 1.092376).cl(4.0 * pi / 180.0);
+  double prev = INFINITY;
+  for (int n : {100, 200, 400}) {
+    const double e = std::abs(solve_shape(imported, n, 4.0).cl / exact - 1.0);
+    EXPECT_LT(e, 4e-4) << n << " panels";
+    EXPECT_LT(e, prev) << n << " panels";
+    prev = e;
+  }
 }
 
 TEST(CoordinatesJoukowski, CamberedShapeAndZeroLiftAngle) {

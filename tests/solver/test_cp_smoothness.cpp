@@ -60,6 +60,18 @@ naca4 naca(double m, double p, naca_trailing_edge te) {
 const gaussian_jet appendix_e_jet{3.5, 2.765, 1.0};
 const joukowski cambered_joukowski{{-0.05, 0.05}, 0.5};
 const joukowski symmetric_joukowski{{-0.092376, 0.0}, 1.092376};
+// Kutta (eq. 4.8, extrapolated to the edge): the signed surface speeds of the
+// last two panels on each side, extrapolated linearly in arc length from their
+// midpoints to the trailing edge, sum to zero.
+double kutta_residual(const solve_result& r) {
+  const int n = static_cast<int>(r.vs.size());
+  const auto len = [&](int j) { return std::hypot(r.nodes[j + 1].x - r.nodes[j].x, r.nodes[j + 1].y - r.nodes[j].y); };
+  const auto edge = [](double v0, double v1, double l0, double l1) {
+    const double d0 = 0.5 * l0, d1 = l0 + 0.5 * l1;
+    return v0 + (v0 - v1) * d0 / (d1 - d0);
+  };
+  return edge(r.vs[0], r.vs[1], len(0), len(1)) + edge(r.vs[n - 1], r.vs[n - 2], len(n - 1), len(n - 2));
+}
 }  // namespace
 
 class CpSmoothness : public ::testing::TestWithParam<smooth_case> {};
@@ -75,8 +87,7 @@ TEST_P(CpSmoothness, SecondDifferencesBoundedAndFallingWithRefinement) {
     rl[k] = roughness(r.lower.cp);
     EXPECT_LT(ru[k], s.upper[k]) << s.name << " upper, N " << counts[k];
     EXPECT_LT(rl[k], s.lower[k]) << s.name << " lower, N " << counts[k];
-    // Kutta (eq. 4.8): the two trailing-edge panels carry equal speeds.
-    EXPECT_NEAR(r.vs.front() + r.vs.back(), 0.0, 1e-9 * std::abs(r.vs.front())) << s.name << " N " << counts[k];
+    EXPECT_NEAR(kutta_residual(r), 0.0, 1e-9 * std::abs(r.vs.front())) << s.name << " N " << counts[k];
   }
   // Refinement smooths (a notch or kink in the surface makes it grow instead).
   EXPECT_LT(ru[2], ru[0]) << s.name;
@@ -106,6 +117,9 @@ INSTANTIATE_TEST_SUITE_P(
                     {0.091, 0.056, 0.020}, {0.090, 0.056, 0.020}},
         // Bounds re-measured under the default (stagnation-height) datum that
         // landed with this test: 0.088 / - / 0.059 upper, 0.214 / - / - lower.
+        // With Cp at the panel midpoints (panel_system.hpp) the upper surface at
+        // 200 panels measures 0.0967 (0.0995 / 0.0967 / 0.0681 upper, 0.230 /
+        // 0.091 / 0.033 lower): its bound is that times 1.2.
         smooth_case{"joukowski_appendix_e", cambered_joukowski, 0.0, appendix_e_jet,
-                    {0.106, 0.091, 0.071}, {0.257, 0.136, 0.049}}),
+                    {0.106, 0.116, 0.071}, {0.257, 0.136, 0.049}}),
     [](const auto& info) { return info.param.name; });

@@ -64,15 +64,17 @@ TEST(HeldDatum, AShiftedStreamFunctionMapsEveryNodeToTheLayerOfEqualFlux) {
 TEST(Datum, InflowEdgeReproducesTheDissertationsTransport) {
   // The transport from the square's inflow edge is the seed's (and the only
   // one before the datum existed): Appendix E at the seed's settings gives
-  // 2L = Cl U(y_inf)^2 = 101.8236 with that transport (102.2283 with the
-  // Kutta-compatible onset split alone, 102.2935 before it; the equal
-  // trailing-edge steps of the cambered Joukowski paneling moved it last).
+  // 2L = Cl U(y_inf)^2 = 101.9661 with that transport (101.8236 before the
+  // surface speed moved to the panel midpoints and the Kutta condition to the
+  // trailing edge; 102.2283 with the Kutta-compatible onset split alone,
+  // 102.2935 before it; the equal trailing-edge steps of the cambered
+  // Joukowski paneling moved it between those).
   solve_case c = appendix_e();
   c.datum.kind = datum_kind::inflow_edge;
   const solve_result r = solve(c);
   ASSERT_EQ(r.status, solve_status::ok) << r.message;
   EXPECT_EQ(r.datum_used, datum_kind::inflow_edge);
-  EXPECT_NEAR(r.cl * r.reference_speed * r.reference_speed / 101.8236, 1.0, 2e-6);
+  EXPECT_NEAR(r.cl * r.reference_speed * r.reference_speed / 101.9661, 1.0, 2e-6);
 }
 
 TEST(Datum, DefaultHoldsTheStagnationPointsOwnLayer) {

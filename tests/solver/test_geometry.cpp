@@ -97,16 +97,20 @@ TEST(GeometryCoordinates, RejectsReversedOrderAndDegenerateInput) {
   EXPECT_THROW(make_airfoil(few, 50, 50), std::invalid_argument);
 }
 
-TEST(GeometryPanels, NormalsPointOutAndControlPointsSitAtRcpFromLeadingEdgeEnd) {
+TEST(GeometryPanels, NormalsPointOutControlPointsAtMidPanelCollocationAtRcpFromLeadingEdgeEnd) {
   const auto a = make_airfoil(naca4{0.0, 0.0, 0.12}, 19, 29);  // 29 upper / 19 lower
   const auto g = make_panels(a, 0.6);
   ASSERT_EQ(g.size(), 48);
   for (int j = 0; j < g.size(); ++j) {
-    const vec2 c = g.control[j], nrm = g.normal(j);
+    const vec2 c = g.control[j], k = g.collocation[j], nrm = g.normal(j);
     EXPECT_FALSE(inside_contour(g.nodes, {c.x + 1e-4 * nrm.x, c.y + 1e-4 * nrm.y})) << j;
     EXPECT_TRUE(inside_contour(g.nodes, {c.x - 1e-4 * nrm.x, c.y - 1e-4 * nrm.y})) << j;
-    // distance from the leading-edge end of the panel is RCP * l
+    // control point: mid-panel; collocation point of the vortex system: RCP * l
+    // from the leading-edge end of the panel
+    EXPECT_NEAR(std::hypot(c.x - g.nodes[j].x, c.y - g.nodes[j].y), 0.5 * g.length[j], 1e-12);
+    EXPECT_NEAR(g.cp_offset[j], 0.5 * g.length[j], 1e-15);
     const vec2 le_end = j < g.lower ? g.nodes[j + 1] : g.nodes[j];
-    EXPECT_NEAR(std::hypot(c.x - le_end.x, c.y - le_end.y), 0.6 * g.length[j], 1e-12);
+    EXPECT_NEAR(std::hypot(k.x - le_end.x, k.y - le_end.y), 0.6 * g.length[j], 1e-12);
+    EXPECT_NEAR(std::hypot(k.x - g.nodes[j].x, k.y - g.nodes[j].y), g.collocation_offset[j], 1e-12);
   }
 }

@@ -54,9 +54,21 @@ TEST(Influence, SelfTermsAreTheOutsideLimitsOfAppendixB) {
     EXPECT_NEAR(v.x * n.x + v.y * n.y, m.In(i, i), 1e-6) << i;
     EXPECT_NEAR(v.x * t.x + v.y * t.y, m.It(i, i), 1e-6) << i;
     EXPECT_NEAR(m.In(i, i), std::numbers::pi, 1e-15);
-    // RCP = 0.6 from the leading-edge end: ln(0.4/0.6) on the lower surface
-    // (panel runs TE -> LE), ln(0.6/0.4) on the upper.
-    EXPECT_NEAR(m.It(i, i), i < g.lower ? std::log(0.4 / 0.6) : std::log(0.6 / 0.4), 1e-12);
+    // Control points at mid-panel: the principal value vanishes.
+    EXPECT_NEAR(m.It(i, i), 0.0, 1e-12);
+  }
+  // The vortex system's collocation points, RCP = 0.6 from the leading-edge
+  // end: ln(0.4/0.6) on the lower surface (panel runs TE -> LE), ln(0.6/0.4)
+  // on the upper; off-diagonal terms are the field velocity there.
+  const Eigen::MatrixXd itc = collocation_tangential_influence(g);
+  for (int i : {0, 7, 20, 33, 39}) {
+    const vec2 k = g.collocation[i], n = g.normal(i), t = g.tangent(i);
+    const vec2 v = source_velocity(g, i, {k.x + 1e-9 * n.x, k.y + 1e-9 * n.y});
+    EXPECT_NEAR(v.x * t.x + v.y * t.y, itc(i, i), 1e-6) << i;
+    EXPECT_NEAR(itc(i, i), i < g.lower ? std::log(0.4 / 0.6) : std::log(0.6 / 0.4), 1e-12);
+    const int j = (i + 5) % g.size();
+    const vec2 w = source_velocity(g, j, k);
+    EXPECT_NEAR(itc(i, j), w.x * t.x + w.y * t.y, 1e-15) << i;
   }
 }
 

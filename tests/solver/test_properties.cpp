@@ -31,9 +31,21 @@ solve_case jet(double U0, double a, double d, int grid = 41) {
   c.grid_domain.grid = grid;
   return c;
 }
+// Kutta (eq. 4.8, extrapolated to the edge): the signed surface speeds of the
+// last two panels on each side, extrapolated linearly in arc length from their
+// midpoints to the trailing edge, sum to zero.
+double kutta_residual(const solve_result& r) {
+  const int n = static_cast<int>(r.vs.size());
+  const auto len = [&](int j) { return std::hypot(r.nodes[j + 1].x - r.nodes[j].x, r.nodes[j + 1].y - r.nodes[j].y); };
+  const auto edge = [](double v0, double v1, double l0, double l1) {
+    const double d0 = 0.5 * l0, d1 = l0 + 0.5 * l1;
+    return v0 + (v0 - v1) * d0 / (d1 - d0);
+  };
+  return edge(r.vs[0], r.vs[1], len(0), len(1)) + edge(r.vs[n - 1], r.vs[n - 2], len(n - 1), len(n - 2));
+}
 }  // namespace
 
-TEST(Properties, KuttaEqualPressureOnTheTwoTrailingEdgePanels) {
+TEST(Properties, KuttaEqualSpeedsExtrapolatedToTheTrailingEdge) {
   std::vector<solve_case> cases{naca(0, 0, 0.12, 10), naca(0.02, 0.4, 0.12, 4), jet(3.5, 2.765, 1.0)};
   solve_case shear = naca(0.02, 0.4, 0.12, 2);
   shear.onset = linear_shear{1.0, 0.4};
@@ -41,8 +53,7 @@ TEST(Properties, KuttaEqualPressureOnTheTwoTrailingEdgePanels) {
   for (const solve_case& c : cases) {
     const solve_result r = solve(c);
     ASSERT_EQ(r.status, solve_status::ok) << r.message;
-    EXPECT_NEAR(r.cp.front(), r.cp.back(), 1e-9);
-    EXPECT_NEAR(r.vs.front(), -r.vs.back(), 1e-9);
+    EXPECT_NEAR(kutta_residual(r), 0.0, 1e-9 * std::abs(r.vs.front()));
   }
 }
 
