@@ -293,6 +293,16 @@ solve_result solve_row(const wind_model& model, const prepared_airfoil& pa, cons
       row.converged = r.converged;
       if (r.status == solve_status::ok || r.status == solve_status::not_converged) {
         set_coefficients(row, r, o.model, theta_deg);
+        if (r.viscous) {
+          // Referenced to q like the row's cd (the rotational solve is on V_air).
+          row.viscous = summarize(*r.viscous);
+          if (o.model == station_model::rotational) {
+            const double q2 = row.local_speed * row.local_speed;
+            row.viscous->cd /= q2;
+            row.viscous->cd_friction /= q2;
+            row.viscous->cd_pressure /= q2;
+          }
+        }
       } else if (r.status == solve_status::canceled) {
         t.status = solve_status::canceled;
         t.message = "canceled";

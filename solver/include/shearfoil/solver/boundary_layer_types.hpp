@@ -58,6 +58,34 @@ struct viscous_solution {
   double stagnation_s = 0.0; // its arc length from node 0 along the contour
 };
 
+// The few numbers of a viscous solution a sweep row carries (polar and flight
+// tables): drag, transition and separation, and whether the numbers stand.
+struct viscous_summary {
+  double cd = 0.0, cd_friction = 0.0, cd_pressure = 0.0;
+  std::optional<double> transition_upper, transition_lower;  // x/c; empty: laminar to the trailing edge
+  std::optional<double> separation_upper, separation_lower;  // x/c; empty: attached
+  bool separated = false;  // stalled (a side separates ahead of trailing_edge_separation_x)
+  bool ok = true;          // both sides marched to the trailing edge
+  viscous_coupling coupling = viscous_coupling::none;
+  int coupling_iterations = 0;
+};
+
+inline viscous_summary summarize(const viscous_solution& v) {
+  viscous_summary s;
+  s.cd = v.cd;
+  s.cd_friction = v.cd_friction;
+  s.cd_pressure = v.cd_pressure;
+  s.transition_upper = v.upper.transition_x;
+  s.transition_lower = v.lower.transition_x;
+  s.separation_upper = v.upper.separation_x;
+  s.separation_lower = v.lower.separation_x;
+  s.separated = v.separated;
+  s.ok = v.ok;
+  s.coupling = v.coupling;
+  s.coupling_iterations = v.coupling_iterations;
+  return s;
+}
+
 // Separation at or behind this x/c is reported but counts as trailing-edge
 // separation, not stall (the Squire-Young drag still stands for it).
 inline constexpr double trailing_edge_separation_x = 0.9;

@@ -50,6 +50,7 @@
 #pragma once
 
 #include <atomic>
+#include <optional>
 #include <functional>
 #include <string>
 #include <vector>
@@ -164,6 +165,10 @@ struct crossing_row {
   double flow_angle_deg = 0.0;   // theta, added to the attitude
   double cl_prime = 0.0, cm_le_prime = 0.0, cm_c4_prime = 0.0;  // referenced to V_air
   double cl = 0.0, cd = 0.0, cm_le = 0.0, cm_c4 = 0.0;          // referenced to q
+  // When the case is viscous: the row's boundary-layer summary, its drag
+  // coefficients referenced to q like cd (the Reynolds number is on the case's
+  // reference speed).
+  std::optional<viscous_summary> viscous;
   bool converged = false;
   solve_status status = solve_status::ok;
   std::string message;
