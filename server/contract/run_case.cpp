@@ -23,6 +23,8 @@
 // echoed (no m -> ft -> m round trip).
 #include <charconv>
 #include <cmath>
+#include <iterator>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -111,6 +113,41 @@ solver::crossing_options crossing_of(const parsed_case& c, const run_control& co
 }
 
 double in_units(double si, double factor) { return si / factor; }
+
+// ------------------------------------------------------- viscous columns
+// A viscous case's sweep rows carry these after the coefficients (documented
+// in schema/result.schema.json#/definitions/table): the viscous drag and its
+// parts (null when the layer separated ahead of x/c 0.9 or failed, as in a
+// single result's "viscous" object), transition and separation x/c per side
+// (null: none), whether the section is stalled, the layer's status and the
+// coupling used.
+constexpr const char* viscous_column_names[] = {"cd_viscous",       "cd_friction",      "cd_pressure",
+                                                "transition_upper", "transition_lower", "separation_upper",
+                                                "separation_lower", "separated",        "viscous_status",
+                                                "coupling"};
+
+void add_viscous_columns(json& columns, json& units) {
+  for (const char* k : viscous_column_names) columns.push_back(k);
+  for (const char* k : {"cd_viscous", "cd_friction", "cd_pressure"}) units[k] = "1";
+  for (const char* k : {"transition_upper", "transition_lower", "separation_upper", "separation_lower"}) units[k] = "x/c";
+}
+
+json optional_or_null(const std::optional<double>& v) { return v ? number_or_null(*v) : json(nullptr); }
+
+// The row's viscous cells (all null when the row has no viscous solution).
+void push_viscous_cells(json& row, const std::optional<solver::viscous_summary>& v, bool ok) {
+  if (!ok || !v) {
+    for (std::size_t i = 0; i < std::size(viscous_column_names); ++i) row.push_back(nullptr);
+    return;
+  }
+  const bool reliable = v->ok && !v->separated;
+  for (double d : {v->cd, v->cd_friction, v->cd_pressure}) row.push_back(reliable ? number_or_null(d) : json(nullptr));
+  for (const auto* x : {&v->transition_upper, &v->transition_lower, &v->separation_upper, &v->separation_lower})
+    row.push_back(optional_or_null(*x));
+  row.push_back(v->separated);
+  row.push_back(!v->ok ? "failed" : v->separated ? "separated" : "ok");
+  row.push_back(v->coupling == solver::viscous_coupling::displacement ? "displacement" : "none");
+}
 
 // ---------------------------------------------------------------- single
 
@@ -203,20 +240,26 @@ run_outcome run_station(const parsed_case& c, const run_control& control) {
 
 // ---------------------------------------------------------------- polar
 
-json polar_columns(bool wind) {
+json polar_columns(bool wind, bool viscous) {
   json cols = {"alpha_deg", "cl", "cd", "cm_le", "cm_c4"};
   if (wind)
     for (const char* k : {"cl_prime", "cm_le_prime", "cm_c4_prime", "local_speed", "flow_angle_deg"}) cols.push_back(k);
+  if (viscous)
+    for (const char* k : viscous_column_names) cols.push_back(k);
   for (const char* k : {"converged", "iterations", "status", "message"}) cols.push_back(k);
   return cols;
 }
 
-json polar_units(bool wind) {
+json polar_units(bool wind, bool viscous) {
   json u = {{"alpha_deg", "deg"}, {"cl", "1"}, {"cd", "1"}, {"cm_le", "1"}, {"cm_c4", "1"}, {"iterations", "count"}};
   if (wind) {
     u["cl_prime"] = u["cm_le_prime"] = u["cm_c4_prime"] = "1";
     u["local_speed"] = "V_air";
     u["flow_angle_deg"] = "deg";
+  }
+  if (viscous) {
+    json unused = json::array();
+    add_viscous_columns(unused, u);
   }
   return u;
 }
@@ -225,6 +268,7 @@ run_outcome run_polar(const parsed_case& c, const run_control& control) {
   const std::vector<double>& alphas = c.sweep.alphas_deg;
   const int total = static_cast<int>(alphas.size());
   const bool wind = c.wind.has_value();
+  const bool viscous = c.value->viscous.has_value();
   json rows = json::array();
   std::vector<solve_status> statuses;
   std::vector<std::string> messages;
@@ -240,6 +284,14 @@ run_outcome run_polar(const parsed_case& c, const run_control& control) {
         row.push_back(computed(v));
     } else {
       for (double v : {r.cl, r.cd, r.cm_le, r.cm_c4}) row.push_back(computed(v));
+    }
+    if (viscous) {
+      std::optional<solver::viscous_summary> vs;
+      if (station)
+        vs = station->viscous;
+      else if (r.viscous)
+        vs = solver::summarize(*r.viscous);
+      push_viscous_cells(row, vs, ok);
     }
     row.push_back(ok && r.converged);
     row.push_back(ok ? json(std::max(0, r.iterations)) : json(nullptr));
@@ -289,7 +341,7 @@ run_outcome run_polar(const parsed_case& c, const run_control& control) {
       coefficient_row(alphas[k], r, &row);
     }
   }
-  json table = {{"columns", polar_columns(wind)}, {"units", polar_units(wind)}, {"rows", std::move(rows)}};
+  json table = {{"columns", polar_columns(wind, viscous)}, {"units", polar_units(wind, viscous)}, {"rows", std::move(rows)}};
   return sweep_outcome("polar", std::move(table), statuses, messages, converged, c.normalized);
 }
 
@@ -329,6 +381,8 @@ run_outcome run_flight(const parsed_case& c, const run_control& control) {
       columns.push_back(k);
       units[k] = "1";
     }
+  const bool viscous = c.value->viscous.has_value();
+  if (viscous) add_viscous_columns(columns, units);
 
   const double sf = solver::to_metres_per_second(w.speed);
   const std::size_t nx = plan.x.size();
@@ -358,6 +412,7 @@ run_outcome run_flight(const parsed_case& c, const run_control& control) {
       for (double v : {u ? u->cl_prime : 0.0, u ? u->cm_le_prime : 0.0, u ? u->cm_c4_prime : 0.0})
         row.push_back(uok ? number_or_null(v) : json(nullptr));
     }
+    if (viscous) push_viscous_cells(row, r.viscous, ok);
     rows.push_back(std::move(row));
     statuses.push_back(r.status);
     messages.push_back(r.message);

@@ -107,5 +107,101 @@ TEST(viscous_result, a_stalled_case_says_so_and_gives_no_drag) {
   EXPECT_LT(v.at("separation").at("upper").get<double>(), 0.9);
 }
 
+// Column index by name (fails the test when absent).
+std::size_t column(const json& table, const std::string& name) {
+  const json& cols = table.at("columns");
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (cols[i] == name) return i;
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+TEST(viscous_sweep, polar_rows_carry_the_single_results_viscous_numbers) {
+  // A viscous polar: each row's viscous columns are the single solve's
+  // viscous object at that angle; the stalled angle says so and has no drag.
+  json c = viscous_case(R"({"reynolds": 3e6})");
+  c.erase("alpha_deg");
+  c["sweep"] = json::parse(R"({"type": "polar", "alpha_deg": [0, 2, 18]})");
+  const contract::parsed_case p = contract::parse_case(c);
+  ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
+  const contract::run_outcome out = contract::run_case(p);
+  EXPECT_TRUE(check_against_schema("schema/result.schema.json", out.result).empty())
+      << describe(check_against_schema("schema/result.schema.json", out.result));
+  const json& t = out.result.at("table");
+  ASSERT_EQ(t.at("rows").size(), 3u);
+  EXPECT_EQ(t.at("units").at("transition_upper"), "x/c");
+  EXPECT_EQ(t.at("units").at("cd_viscous"), "1");
+  for (std::size_t k = 0; k < 2; ++k) {
+    json single = viscous_case(R"({"reynolds": 3e6})");
+    single["alpha_deg"] = k == 0 ? 0 : 2;
+    const json v = contract::run_case(contract::parse_case(single)).result.at("viscous");
+    const json& row = t.at("rows")[k];
+    EXPECT_NEAR(row[column(t, "cd_viscous")].get<double>(), v.at("cd").get<double>(), 1e-9);
+    EXPECT_NEAR(row[column(t, "cd_friction")].get<double>(), v.at("cd_friction").get<double>(), 1e-9);
+    EXPECT_NEAR(row[column(t, "cd_pressure")].get<double>(), v.at("cd_pressure").get<double>(), 1e-9);
+    EXPECT_NEAR(row[column(t, "transition_upper")].get<double>(), v.at("transition").at("upper").get<double>(), 1e-9);
+    EXPECT_NEAR(row[column(t, "transition_lower")].get<double>(), v.at("transition").at("lower").get<double>(), 1e-9);
+    EXPECT_EQ(row[column(t, "separated")], false);
+    EXPECT_EQ(row[column(t, "viscous_status")], "ok");
+    EXPECT_EQ(row[column(t, "coupling")], v.at("coupling"));
+  }
+  const json& stalled = t.at("rows")[2];
+  EXPECT_EQ(stalled[column(t, "separated")], true);
+  EXPECT_EQ(stalled[column(t, "viscous_status")], "separated");
+  EXPECT_TRUE(stalled[column(t, "cd_viscous")].is_null());
+  ASSERT_TRUE(stalled[column(t, "separation_upper")].is_number());
+  EXPECT_LT(stalled[column(t, "separation_upper")].get<double>(), 0.9);
+  // The CSV has the same columns.
+  const std::string csv = contract::table_to_csv(t);
+  EXPECT_THAT(csv.substr(0, csv.find_first_of("\r\n")),
+              ::testing::HasSubstr("cd_viscous,cd_friction,cd_pressure,transition_upper,transition_lower,"
+                                   "separation_upper,separation_lower,separated,viscous_status,coupling"));
+  // An inviscid polar has none of them.
+  json inviscid = minimal_case();
+  inviscid["sweep"] = json::parse(R"({"type": "polar", "alpha_deg": [0, 2]})");
+  const json ti = contract::run_case(contract::parse_case(inviscid)).result.at("table");
+  for (const json& name : ti.at("columns")) EXPECT_NE(name, "cd_viscous");
+}
+
+TEST(viscous_sweep, flight_rows_flag_separation) {
+  // A microburst crossing with a viscous NACA 0012: every row has the
+  // viscous columns; at 30 degrees of attitude (about 20 degrees to the local
+  // wind in the downdraft) the suction side separates (flagged), at 2 degrees
+  // it does not.
+  for (double attitude : {2.0, 30.0}) {
+    json doc = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "panels": 120,
+      "domain": {"grid": 21}, "viscous": {"reynolds": 2e6, "coupling": "none"},
+      "onset": {"type": "wind_field", "units": {"length": "ft", "speed": "kt"}},
+      "sweep": {"type": "flight", "x": [-1500, 0, 1500], "altitudes": [750]}})");
+    doc["alpha_deg"] = attitude;
+    const contract::parsed_case p = contract::parse_case(doc);
+    ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
+    const contract::run_outcome out = contract::run_case(p);
+    EXPECT_TRUE(check_against_schema("schema/result.schema.json", out.result).empty())
+        << describe(check_against_schema("schema/result.schema.json", out.result));
+    const json& t = out.result.at("table");
+    ASSERT_EQ(t.at("rows").size(), 3u);
+    for (const json& row : t.at("rows")) {
+      ASSERT_EQ(row[column(t, "status")], "ok") << row;
+      const bool separated = row[column(t, "separated")].get<bool>();
+      EXPECT_EQ(separated, attitude > 10.0) << row;
+      const json& su = row[column(t, "separation_upper")];
+      const json& sl = row[column(t, "separation_lower")];
+      EXPECT_EQ(separated, (su.is_number() && su.get<double>() < 0.9) || (sl.is_number() && sl.get<double>() < 0.9))
+          << row;
+      EXPECT_EQ(row[column(t, "cd_viscous")].is_null(), separated) << row;
+      if (!separated) {
+        const double cd = row[column(t, "cd_viscous")].get<double>();
+        EXPECT_GT(cd, 0.004) << row;  // NACA 0012, Re 2e6, a few degrees: 0.005-0.008
+        EXPECT_LT(cd, 0.012) << row;
+        EXPECT_NEAR(row[column(t, "cd_friction")].get<double>() + row[column(t, "cd_pressure")].get<double>(), cd,
+                    1e-12);
+      } else {
+        EXPECT_LT(row[column(t, "separation_upper")].get<double>(), 0.9) << row;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace shearfoil::contract_test
