@@ -343,6 +343,44 @@ paths:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/NotReady'}
+  /v1/jobs/{id}/bl:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      summary: Boundary layers of a viscous case, per surface from the stagnation point to the trailing edge
+      description: |
+        JSON by default: the result's `viscous` object (result.schema.json#/definitions/viscous:
+        status, cd, cd_friction, cd_pressure, transition, separation and the per-station arrays
+        x, s, ue, ue_inviscid, dstar, theta, h, cf, n, state of `upper` and `lower`) plus `id`.
+        CSV with `Accept: text/csv` or `?format=csv`: header
+        "surface,x,s,ue,dstar,theta,h,cf,n,state", one row per station, upper surface first
+        (LF line ends; the same as `shearfoil solve --bl-csv CASE.json`). Single and station
+        cases only (404 `not-a-single-case` for a sweep); 404 `not-viscous` when the case had
+        no `viscous` object.
+      operationId: getBoundaryLayers
+      parameters:
+        - name: format
+          in: query
+          schema: {type: string, enum: [json, csv]}
+      responses:
+        '200':
+          description: The boundary layers.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [id, status, upper, lower]
+                properties:
+                  id: {type: string}
+                  status: {type: string, enum: [ok, separated, failed]}
+                  upper: {type: object}
+                  lower: {type: object}
+            text/csv:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadParameter'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
   /v1/jobs/{id}/cancel:
     parameters:
       - $ref: '#/components/parameters/JobId'

@@ -1,12 +1,15 @@
 // The result routes of a finished single case: its result document (GET
 // /v1/jobs/{id}/result, any kind of job), and its surface pressure
 // distribution as JSON or CSV (GET .../cp) and as an SVG plot (GET
-// .../cp.svg), and its paneled shape as a Selig .dat file (GET .../shape.dat).
+// .../cp.svg), its paneled shape as a Selig .dat file (GET .../shape.dat), and
+// for a viscous case its boundary layers per surface as JSON or CSV (GET
+// .../bl; 404 not-viscous when the case had no "viscous").
 // Cp and shape routes answer 404 not-a-single-case for sweeps, whose rows are
 // in the sweep routes.
 #include <cstdio>
 
 #include "contract/shape_dat.hpp"
+#include "contract/viscous_json.hpp"
 #include "service/api_support.hpp"
 #include "service/cp_output.hpp"
 #include "service/http_routes.hpp"
@@ -127,6 +130,35 @@ void get_shape_dat(const route_call& call) {
   res.set_content(std::move(*dat), "text/plain; charset=utf-8");
 }
 
+// The boundary layers of a finished viscous single case: JSON (the result's
+// viscous.upper / viscous.lower arrays and its summary) or the CSV of
+// `shearfoil solve --bl-csv`.
+void get_bl(const route_call& call) {
+  const auto& [c, req, res, _] = call;
+  auto id = job_id(call);
+  if (!id) return;
+  bool csv = false;
+  if (!wants_csv(req, res, csv)) return;
+  nlohmann::json result;
+  if (!read_cp(c, res, *id, &result)) return;
+  auto v = result.find("viscous");
+  if (v == result.end() || !v->is_object()) {
+    write_problem(res, {404, "not-viscous", "Not a viscous case",
+                        "job " + std::to_string(*id) + " was solved inviscid (its case has no \"viscous\")"});
+    return;
+  }
+  res.status = 200;
+  res.set_header("Vary", "Accept");
+  if (csv) {
+    res.set_header("Content-Disposition", "inline; filename=\"job-" + std::to_string(*id) + "-bl.csv\"");
+    res.set_content(contract::boundary_layer_csv(result), "text/csv; charset=utf-8");
+    return;
+  }
+  nlohmann::json j = *v;
+  j["id"] = std::to_string(*id);
+  send_json(res, 200, j);
+}
+
 }  // namespace
 
 std::vector<route> result_routes() {
@@ -135,6 +167,7 @@ std::vector<route> result_routes() {
       {"/v1/jobs/{id}/cp", {{"GET", get_cp}}},
       {"/v1/jobs/{id}/cp.svg", {{"GET", get_cp_svg}}},
       {"/v1/jobs/{id}/shape.dat", {{"GET", get_shape_dat}}},
+      {"/v1/jobs/{id}/bl", {{"GET", get_bl}}},
   };
 }
 

@@ -193,6 +193,72 @@ TEST(Api, CpAsJsonCsvAndSvg) {
   EXPECT_EQ(doc.elements.at(0).name, "svg");
 }
 
+// The boundary layers of a viscous job: the JSON is the result's viscous
+// object, the CSV has one row per station of each side with the result's
+// numbers (shortest round-trip text, so equal exactly); an inviscid job
+// answers 404 not-viscous, a sweep 404 not-a-single-case.
+TEST(Api, BoundaryLayersAsJsonAndCsv) {
+  test_server s;
+  auto c = s.client();
+  json viscous = uniform_case(2.0, 120);
+  viscous["viscous"] = {{"reynolds", 1e6}, {"coupling", "none"}};
+  const std::string id = submit(c, viscous);
+  ASSERT_EQ(wait_terminal(c, id)["status"], "succeeded");
+  const json result = json::parse(c.Get(("/v1/jobs/" + id + "/result").c_str())->body);
+  ASSERT_TRUE(result.contains("viscous"));
+  const json& v = result["viscous"];
+
+  auto bl = c.Get(("/v1/jobs/" + id + "/bl").c_str());
+  ASSERT_TRUE(bl);
+  ASSERT_EQ(bl->status, 200) << bl->body;
+  const json blj = json::parse(bl->body);
+  EXPECT_EQ(blj["id"], id);
+  EXPECT_EQ(blj["upper"], v["upper"]);
+  EXPECT_EQ(blj["lower"], v["lower"]);
+  EXPECT_EQ(blj["cd"], v["cd"]);
+  EXPECT_EQ(blj["transition"], v["transition"]);
+
+  auto check_csv = [&](const httplib::Result& r) {
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200);
+    EXPECT_EQ(r->get_header_value("Content-Type"), "text/csv; charset=utf-8");
+    std::istringstream in(r->body);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "surface,x,s,ue,dstar,theta,h,cf,n,state");
+    std::size_t upper = 0, lower = 0;
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::vector<std::string> cells;
+      for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+      ASSERT_EQ(cells.size(), 10u) << line;
+      const json& side = v[cells[0]];
+      const std::size_t k = cells[0] == "upper" ? upper++ : lower++;
+      ASSERT_LT(k, side["x"].size());
+      EXPECT_EQ(std::stod(cells[4]), side["dstar"][k].get<double>());
+      EXPECT_EQ(std::stod(cells[7]), side["cf"][k].get<double>());
+      EXPECT_EQ(cells[9], side["state"][k].get<std::string>());
+    }
+    EXPECT_EQ(upper, v["upper"]["x"].size());
+    EXPECT_EQ(lower, v["lower"]["x"].size());
+    EXPECT_GT(upper, 40u);
+  };
+  check_csv(c.Get(("/v1/jobs/" + id + "/bl?format=csv").c_str()));
+  check_csv(c.Get(("/v1/jobs/" + id + "/bl").c_str(), httplib::Headers{{"Accept", "text/csv"}}));
+  expect_problem(c.Get(("/v1/jobs/" + id + "/bl?format=xml").c_str()), 400, "bad format");
+
+  const std::string inviscid = submit(c, uniform_case(2.0, 80));
+  ASSERT_EQ(wait_terminal(c, inviscid)["status"], "succeeded");
+  expect_problem(c.Get(("/v1/jobs/" + inviscid + "/bl").c_str()), 404, "inviscid job");
+  json polar = uniform_case(0.0, 80);
+  polar.erase("alpha_deg");
+  polar["sweep"] = {{"type", "polar"}, {"alpha_deg", {0, 2}}};
+  const std::string sweep = submit(c, polar);
+  ASSERT_EQ(wait_terminal(c, sweep)["status"], "succeeded");
+  expect_problem(c.Get(("/v1/jobs/" + sweep + "/bl").c_str()), 404, "sweep");
+  expect_problem(c.Get("/v1/jobs/999999/bl"), 404, "no such job");
+}
+
 // The paneled shape as a Selig .dat: it reads back through the case's own
 // .dat parser as the result's panel nodes, trailing edge -> upper -> leading
 // edge -> lower -> trailing edge, to the 8 decimals written. The finished
