@@ -39,17 +39,20 @@ std::string fixed(double v) {
 // The two branches differ by 0.02 at H = 1.6; they are blended linearly over
 // 1.55 < H < 1.65 so that Newton's method sees a continuous function.
 double head_h1(double h) {
-  const auto low = [](double x) { return 3.3 + 0.8234 * std::pow(x - 1.1, -1.287); };
-  const auto high = [](double x) { return 3.3 + 1.5501 * std::pow(x - 0.6778, -3.064); };
+  // x^p as exp(p ln x): the same value to rounding, and several times
+  // cheaper than std::pow (the march spends most of its time here).
+  const auto low = [](double x) { return 3.3 + 0.8234 * std::exp(-1.287 * std::log(x - 1.1)); };
+  const auto high = [](double x) { return 3.3 + 1.5501 * std::exp(-3.064 * std::log(x - 0.6778)); };
   if (h <= 1.55) return low(h);
   if (h >= 1.65) return high(h);
   const double w = (h - 1.55) / 0.1;
   return (1.0 - w) * low(h) + w * high(h);
 }
-double head_entrainment(double h1) { return 0.0306 * std::pow(h1 - 3.0, -0.6169); }
+double head_entrainment(double h1) { return 0.0306 * std::exp(-0.6169 * std::log(h1 - 3.0)); }
 // Ludwieg-Tillmann skin friction on the local edge speed.
 double ludwieg_tillmann_cf(double h, double rt) {
-  return 0.246 * std::pow(10.0, -0.678 * h) * std::pow(std::max(rt, 1.0), -0.268);
+  constexpr double ln10 = 2.302585092994046;
+  return 0.246 * std::exp(-0.678 * ln10 * h - 0.268 * std::log(std::max(rt, 1.0)));
 }
 
 enum class regime { laminar, turbulent };
@@ -79,17 +82,29 @@ rates local_rates(regime r, double theta, double h, double ue, double re) {
   return out;
 }
 
+// What a step's residuals need of its start station, which stays fixed
+// through the step's Newton iterations: its rates and its shape function
+// (laminar H*, turbulent Ue theta H1).
+struct step_start {
+  rates r;
+  double shape = 0.0;
+};
+step_start start_terms(regime r, const station& a, double re) {
+  return {local_rates(r, a.theta, a.h, a.ue, re),
+          r == regime::laminar ? laminar_hstar(a.h) : a.ue * a.theta * head_h1(a.h)};
+}
+
 // The two residuals of a step from a to b (b.theta, b.h, b.ue are the trial).
-std::array<double, 2> residuals(regime r, const station& a, const station& b, double re) {
+std::array<double, 2> residuals(regime r, const station& a, const step_start& sa, const station& b, double re) {
   const double ds = b.s - a.s, hm = 0.5 * (a.h + b.h), dlu = std::log(b.ue / a.ue);
-  const rates ra = local_rates(r, a.theta, a.h, a.ue, re), rb = local_rates(r, b.theta, b.h, b.ue, re);
+  const rates& ra = sa.r;
+  const rates rb = local_rates(r, b.theta, b.h, b.ue, re);
   std::array<double, 2> res{};
   res[0] = std::log(b.theta / a.theta) + (hm + 2.0) * dlu - 0.5 * ds * (ra.mom + rb.mom);
   if (r == regime::laminar)
-    res[1] = std::log(laminar_hstar(b.h) / laminar_hstar(a.h)) - (hm - 1.0) * dlu - 0.5 * ds * (ra.shape + rb.shape);
+    res[1] = std::log(laminar_hstar(b.h) / sa.shape) - (hm - 1.0) * dlu - 0.5 * ds * (ra.shape + rb.shape);
   else
-    res[1] = std::log(b.ue * b.theta * head_h1(b.h) / (a.ue * a.theta * head_h1(a.h))) -
-             0.5 * ds * (ra.shape + rb.shape);
+    res[1] = std::log(b.ue * b.theta * head_h1(b.h) / sa.shape) - 0.5 * ds * (ra.shape + rb.shape);
   return res;
 }
 
@@ -97,6 +112,7 @@ std::array<double, 2> residuals(regime r, const station& a, const station& b, do
 bool newton_step(regime r, const station& a, station& b, double re, bool inverse) {
   const double h_lo = r == regime::laminar ? 1.02 : 1.12, h_hi = r == regime::laminar ? 20.0 : 8.0;
   std::array<double, 2> y{std::log(b.theta), inverse ? std::log(b.ue) : b.h};
+  const step_start sa = start_terms(r, a, re);
   auto apply = [&](const std::array<double, 2>& v, station& t) {
     t.theta = std::exp(v[0]);
     if (inverse)
@@ -107,7 +123,7 @@ bool newton_step(regime r, const station& a, station& b, double re, bool inverse
   for (int it = 0; it < 40; ++it) {
     station t = b;
     apply(y, t);
-    const std::array<double, 2> f = residuals(r, a, t, re);
+    const std::array<double, 2> f = residuals(r, a, sa, t, re);
     if (!std::isfinite(f[0]) || !std::isfinite(f[1])) return false;
     if (std::abs(f[0]) < 1e-11 && std::abs(f[1]) < 1e-11) {
       b = t;
@@ -120,7 +136,7 @@ bool newton_step(regime r, const station& a, station& b, double re, bool inverse
       yk[k] += e;
       station tk = b;
       apply(yk, tk);
-      const std::array<double, 2> fk = residuals(r, a, tk, re);
+      const std::array<double, 2> fk = residuals(r, a, sa, tk, re);
       jac[0][k] = (fk[0] - f[0]) / e;
       jac[1][k] = (fk[1] - f[1]) / e;
     }
@@ -236,7 +252,11 @@ double laminar_cf_ret(double h) {
 }
 
 double laminar_dissipation_ret(double h) {
-  if (h < 4.0) return 0.00205 * std::pow(4.0 - h, 5.5) + 0.207;
+  if (h < 4.0) {
+    const double t = 4.0 - h;  // t^5.5 = t^5 sqrt(t)
+    const double t2 = t * t;
+    return 0.00205 * t2 * t2 * t * std::sqrt(t) + 0.207;
+  }
   const double b = h - 4.0;
   return -0.0016 * b * b / (1.0 + 0.02 * b * b) + 0.207;
 }
