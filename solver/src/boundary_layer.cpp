@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 namespace shearfoil::solver {
@@ -559,12 +560,11 @@ namespace {
 // in contour arc length through the stations (zero at the stagnation point, the
 // trailing-edge values at the two ends) and q_j l_j is its change across panel
 // j in the flow direction, so that the panels' total outflow is exactly the
-// mass defect leaving at the trailing edge. Panels within transpiration_te_gap
-// of the trailing edge get none: there the mass defect passes into the wake,
-// which is not modelled, and the two trailing-edge panels' sources, close
-// together, make the direct iteration oscillate without converging.
-constexpr double transpiration_te_gap = 0.02;  // chords
-Eigen::VectorXd transpiration(const panel_geometry& g, const viscous_solution& v) {
+// mass defect leaving at the trailing edge, where the wake takes it over.
+// Panels within te_gap (chords) of the trailing edge get none (the coupling
+// without a wake, whose direct iteration oscillates at the two close
+// trailing-edge panels otherwise); 0 with the wake.
+Eigen::VectorXd transpiration(const panel_geometry& g, const viscous_solution& v, double te_gap) {
   const int n = g.size();
   std::vector<double> sn(n + 1, 0.0);
   for (int j = 0; j < n; ++j) sn[j + 1] = sn[j] + g.length[j];
@@ -594,19 +594,284 @@ Eigen::VectorXd transpiration(const panel_geometry& g, const viscous_solution& v
     else
       flux = m0 + m1;  // the panel holding the stagnation point
     q[j] = flux / g.length[j];
-    if (0.5 * (g.nodes[j].x + g.nodes[j + 1].x) > 1.0 - transpiration_te_gap) q[j] = 0.0;
+    if (te_gap > 0.0 && 0.5 * (g.nodes[j].x + g.nodes[j + 1].x) > 1.0 - te_gap) q[j] = 0.0;
   }
   return q;
 }
 
+// Velocity at p of a uniform source sheet of unit strength (outflow per unit
+// length) on the segment a-b: (1/2pi) int grad ln r ds.
+vec2 segment_source_velocity(vec2 a, vec2 b, vec2 p) {
+  const double dx = b.x - a.x, dy = b.y - a.y, l = std::hypot(dx, dy);
+  const double c = dx / l, s = dy / l;
+  const double xl = c * (p.x - a.x) + s * (p.y - a.y), zl = -s * (p.x - a.x) + c * (p.y - a.y);
+  const double r0 = xl * xl + zl * zl, r1 = (xl - l) * (xl - l) + zl * zl;
+  const double u = 0.5 * std::log(r0 / r1), w = std::atan2(zl * l, r0 - xl * l);
+  constexpr double inv2pi = 0.5 / 3.14159265358979323846;
+  return {inv2pi * (u * c - w * s), inv2pi * (u * s + w * c)};
+}
+
+// The wake: a straight line of source panels from the trailing edge along the
+// onset direction there, one chord long, its first panel as long as the mean of
+// the two trailing-edge panels and the others growing geometrically. Its
+// stations are the panel mid-points (station 0 is the trailing edge). The
+// influence matrices are of unit sources: body panels (unknowns sigma/2pi,
+// gamma/2pi as panel_velocity takes them) on the wake stations, and wake
+// panels on the body control points and on the wake stations themselves.
+struct wake_model {
+  std::vector<vec2> nodes, mid;
+  std::vector<double> s_mid, s_node;  // arc length from the trailing edge
+  vec2 dir{1.0, 0.0};
+  Eigen::MatrixXd body_su, body_sv;      // (wake station, body panel)
+  Eigen::MatrixXd on_body_u, on_body_v;  // (body control point, wake panel)
+  Eigen::MatrixXd self_t;                // tangential, (wake station, wake panel)
+  std::vector<vec2> onset;               // onset velocity at the wake stations
+};
+
+constexpr double wake_length = 1.0;  // chords
+
+wake_model make_wake(const panel_geometry& g, const std::vector<vec2>& v0,
+                     const std::function<vec2(vec2)>& onset_velocity) {
+  wake_model w;
+  const int n = g.size();
+  const vec2 te = g.nodes[0];
+  vec2 d = onset_velocity ? onset_velocity(te) : vec2{0.5 * (v0[0].x + v0[n - 1].x), 0.5 * (v0[0].y + v0[n - 1].y)};
+  const double dl = std::hypot(d.x, d.y);
+  w.dir = dl > 0.0 ? vec2{d.x / dl, d.y / dl} : vec2{1.0, 0.0};
+  const double l0 = 0.5 * (g.length[0] + g.length[n - 1]);
+  const int m = std::clamp(n / 5, 24, 60);
+  // Growth ratio r with l0 (r^m - 1)/(r - 1) = wake_length.
+  double lo = 1.0 + 1e-9, hi = 2.0;
+  for (int it = 0; it < 100; ++it) {
+    const double r = 0.5 * (lo + hi);
+    ((l0 * (std::pow(r, m) - 1.0) / (r - 1.0) > wake_length) ? hi : lo) = r;
+  }
+  const double r = 0.5 * (lo + hi);
+  w.nodes.push_back(te);
+  w.s_node.push_back(0.0);
+  double sl = 0.0, len = l0;
+  for (int k = 0; k < m; ++k) {
+    w.mid.push_back({te.x + (sl + 0.5 * len) * w.dir.x, te.y + (sl + 0.5 * len) * w.dir.y});
+    w.s_mid.push_back(sl + 0.5 * len);
+    sl += len;
+    w.nodes.push_back({te.x + sl * w.dir.x, te.y + sl * w.dir.y});
+    w.s_node.push_back(sl);
+    len *= r;
+  }
+  const field_influence f = point_influence(g, w.mid);
+  w.body_su = f.Su;
+  w.body_sv = f.Sv;
+  w.on_body_u.resize(n, m);
+  w.on_body_v.resize(n, m);
+  for (int k = 0; k < m; ++k)
+    for (int i = 0; i < n; ++i) {
+      const vec2 v = segment_source_velocity(w.nodes[k], w.nodes[k + 1], g.control[i]);
+      w.on_body_u(i, k) = v.x;
+      w.on_body_v(i, k) = v.y;
+    }
+  w.self_t.resize(m, m);
+  for (int k = 0; k < m; ++k)
+    for (int i = 0; i < m; ++i) {
+      // On its own panel's mid-point the sheet's tangential velocity is zero.
+      const vec2 v = i == k ? vec2{0.0, 0.0} : segment_source_velocity(w.nodes[k], w.nodes[k + 1], w.mid[i]);
+      w.self_t(i, k) = v.x * w.dir.x + v.y * w.dir.y;
+    }
+  for (const vec2& p : w.mid) w.onset.push_back(onset_velocity ? onset_velocity(p) : vec2{d.x, d.y});
+  return w;
+}
+
+// The wake's boundary layer on its edge speed (stations: the trailing edge,
+// then the wake mid-points), in Squire & Young's (1938) wake model: no skin
+// friction, so the momentum equation is d ln(theta) = -(H + 2) d ln(Ue), and H
+// relaxes from its trailing-edge value toward 1 with the edge speed,
+// (H - 1)/(H_te - 1) = ln(Ue)/ln(Ue_te) (Ue/U_ref, 1 far downstream); the same
+// assumptions give their drag formula, so cd from the wake's last station
+// is the far-wake momentum thickness 2 theta_inf. Where the trailing-edge
+// speed is not below U_ref the relation is undefined and H relaxes over
+// 0.3 chord. Returns the mass defect Ue delta* at the stations.
+struct wake_layer {
+  std::vector<double> ue, theta, h, m;
+  double cd = 0.0;
+};
+
+wake_layer march_wake(const std::vector<double>& ue_st, double theta_te, double m_te) {
+  wake_layer out;
+  const std::size_t k_n = ue_st.size();
+  out.ue = ue_st;
+  out.theta.assign(k_n, theta_te);
+  out.h.assign(k_n, 1.0);
+  out.m.assign(k_n, m_te);
+  const double ue_te = std::max(ue_st[0], 1e-3);
+  const double h_te = std::clamp(m_te / (ue_te * theta_te), 1.0, 4.0);
+  out.h[0] = h_te;
+  const bool sy = ue_te < 0.999;
+  for (std::size_t k = 1; k < k_n; ++k) {
+    const double u = std::max(ue_st[k], 1e-3);
+    double h;
+    if (sy)
+      h = 1.0 + (h_te - 1.0) * std::clamp(std::log(u) / std::log(ue_te), 0.0, 1.0);
+    else
+      h = 1.0 + (out.h[k - 1] - 1.0) * 0.9;
+    const double hm = 0.5 * (h + out.h[k - 1]);
+    out.theta[k] = out.theta[k - 1] * std::pow(std::max(out.ue[k - 1], 1e-3) / u, hm + 2.0);
+    out.h[k] = h;
+    out.m[k] = u * h * out.theta[k];
+  }
+  out.cd = 2.0 * out.theta.back() * std::pow(std::max(out.ue.back(), 1e-3), 0.5 * (out.h.back() + 5.0));
+  return out;
+}
+
+// Anderson mixing (Anderson 1965; Walker & Ni 2011) for the coupling's
+// fixed-point map x -> T(x): the next iterate combines the last few
+// residuals f = T(x) - x by least squares; depth 0 is plain relaxation.
+class coupling_mixer {
+ public:
+  coupling_mixer(int depth, double beta) : depth_(depth), beta_(beta) {}
+  Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& tx) {
+    const Eigen::VectorXd f = tx - x;
+    if (has_prev_) {
+      dx_.push_back(x - x_prev_);
+      df_.push_back(f - f_prev_);
+      if (static_cast<int>(dx_.size()) > depth_) {
+        dx_.erase(dx_.begin());
+        df_.erase(df_.begin());
+      }
+    }
+    x_prev_ = x;
+    f_prev_ = f;
+    has_prev_ = true;
+    Eigen::VectorXd out = x + beta_ * f;
+    const int m = static_cast<int>(df_.size());
+    if (m == 0) return out;
+    Eigen::MatrixXd DF(f.size(), m), DX(f.size(), m);
+    for (int j = 0; j < m; ++j) {
+      DF.col(j) = df_[j];
+      DX.col(j) = dx_[j];
+    }
+    const Eigen::VectorXd c = DF.colPivHouseholderQr().solve(f);
+    if (!c.allFinite()) return out;
+    out -= (DX + beta_ * DF) * c;
+    return out;
+  }
+  void reset() {
+    dx_.clear();
+    df_.clear();
+    has_prev_ = false;
+  }
+
+ private:
+  int depth_;
+  double beta_;
+  bool has_prev_ = false;
+  Eigen::VectorXd x_prev_, f_prev_;
+  std::vector<Eigen::VectorXd> dx_, df_;
+};
+
 }  // namespace
 
-viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>& v0, const std::vector<vec2>& extra,
-                               double u_ref, double alpha, const viscous_options& o, Eigen::VectorXd& vs) {
+namespace {
+
+// Stage 1 of the interaction: the wake model, transpiration on the whole
+// chord, Anderson-mixed. Returns true and fills cur (and vs) when it converged.
+bool couple_with_wake(const panel_system& sys, const std::vector<vec2>& v0, const std::vector<vec2>& extra,
+                      double u_ref, double alpha, const viscous_options& o, const viscous_solution& first,
+                      const std::function<vec2(vec2)>& onset_velocity, Eigen::VectorXd& vs, viscous_solution& cur,
+                      std::string& why) {
   const panel_geometry& g = sys.geometry();
-  viscous_solution first = analyze_boundary_layers(g, vs, u_ref, alpha, o);
-  first.coupling = viscous_coupling::none;
-  if (o.coupling == viscous_coupling::none || !first.ok) return first;
+  const int n = g.size();
+  const wake_model w = make_wake(g, v0, onset_velocity);
+  const int m = static_cast<int>(w.mid.size());
+  const Eigen::VectorXd sigma0 = sys.solve_sources(v0);
+  std::vector<vec2> extra_w(n, vec2{0.0, 0.0});
+  cur = first;
+  Eigen::VectorXd vs_now = vs;
+  auto wake_of = [&](const viscous_solution& v, const Eigen::VectorXd& sigma, const Eigen::VectorXd& gamma,
+                     const Eigen::VectorXd& lambda) {
+    std::vector<double> ue(m + 1);
+    const double ut = v.upper.ue.back(), ul = v.lower.ue.back();
+    ue[0] = 0.5 * (ut + ul);
+    for (int k = 0; k < m; ++k) {
+      const double bu = w.body_su.row(k).dot(sigma) + w.body_sv.row(k).dot(gamma);
+      const double bv = w.body_sv.row(k).dot(sigma) - w.body_su.row(k).dot(gamma);
+      const double vt = (w.onset[k].x + bu) * w.dir.x + (w.onset[k].y + bv) * w.dir.y +
+                        u_ref * w.self_t.row(k).dot(lambda);
+      // The inviscid flow stagnates at a finite-angle trailing edge; the
+      // viscous one does not: the wake's edge speed is held at least at the
+      // trailing-edge value.
+      ue[k + 1] = std::max(vt / u_ref, ue[0]);
+    }
+    const double m_te = ut * v.upper.dstar.back() + ul * v.lower.dstar.back();
+    return march_wake(ue, v.upper.theta.back() + v.lower.theta.back(), m_te);
+  };
+  // Wake source strengths from the wake layer's mass defect at its stations:
+  // piecewise linear between them (the last one held), differenced per panel.
+  auto wake_sources = [&](const wake_layer& wl) {
+    Eigen::VectorXd lam(m);
+    auto m_node = [&](int k) {
+      if (k == 0) return wl.m[0];
+      if (k >= m) return wl.m[m];
+      return interp(w.s_mid[k - 1], wl.m[k], w.s_mid[k], wl.m[k + 1], w.s_node[k]);
+    };
+    for (int k = 0; k < m; ++k) lam[k] = (m_node(k + 1) - m_node(k)) / (w.s_node[k + 1] - w.s_node[k]);
+    return lam;
+  };
+  constexpr int max_passes = 60, check_pass = 30;
+  constexpr double hopeless = 1e-2, tolerance = 1e-4;
+  Eigen::VectorXd x(n + m);
+  {
+    const wake_layer wl = wake_of(first, sigma0, sys.solve_vortices(v0, sigma0, extra), Eigen::VectorXd::Zero(m));
+    x.head(n) = 0.3 * transpiration(g, first, 0.0);
+    x.tail(m) = 0.3 * wake_sources(wl);
+  }
+  coupling_mixer mixer(5, 0.3);
+  double change = 1e300;
+  for (int pass = 1; pass <= max_passes; ++pass) {
+    const Eigen::VectorXd q = x.head(n), lambda = x.tail(m);
+    const Eigen::VectorXd sigma = sigma0 + sys.solve_transpiration_sources(q * u_ref);
+    const Eigen::VectorXd wu = u_ref * (w.on_body_u * lambda), wv = u_ref * (w.on_body_v * lambda);
+    for (int i = 0; i < n; ++i) {
+      extra_w[i] = {wu[i], wv[i]};
+      if (!extra.empty()) {
+        extra_w[i].x += extra[i].x;
+        extra_w[i].y += extra[i].y;
+      }
+    }
+    const Eigen::VectorXd gamma = sys.solve_vortices(v0, sigma, extra_w);
+    const Eigen::VectorXd vs_next = sys.surface_speed(v0, sigma, gamma, extra_w);
+    change = (vs_next - vs_now).cwiseAbs().maxCoeff() / u_ref;
+    vs_now = vs_next;
+    viscous_solution next = analyze_boundary_layers(g, vs_now, u_ref, alpha, o);
+    if (!next.ok || !std::isfinite(change)) {
+      why = "failed at pass " + std::to_string(pass) + (next.ok ? std::string(": non-finite surface speed") : ": " + next.message);
+      return false;
+    }
+    cur = std::move(next);
+    cur.coupling_iterations = pass;
+    const wake_layer wl = wake_of(cur, sigma, gamma, lambda);
+    if (change < tolerance && pass > 1) {
+      cur.wake_cd = wl.cd;
+      vs = vs_now;
+      return true;
+    }
+    if (pass == check_pass && change > hopeless) break;
+    Eigen::VectorXd tx(n + m);
+    tx.head(n) = transpiration(g, cur, 0.0);
+    tx.tail(m) = wake_sources(wl);
+    x = mixer.next(x, tx);
+  }
+  why = "did not converge (surface speed still changing by " + fixed(change) + " U_ref after " +
+        std::to_string(cur.coupling_iterations) + " passes)";
+  return false;
+}
+
+// Stage 2: without the wake, no transpiration on the last 2 % of chord,
+// under-relaxed direct iteration (one half, reduced by 0.7 whenever a pass
+// does not reduce the change).
+constexpr double no_wake_te_gap = 0.02;  // chords
+bool couple_without_wake(const panel_system& sys, const std::vector<vec2>& v0, const std::vector<vec2>& extra,
+                         double u_ref, double alpha, const viscous_options& o, const viscous_solution& first,
+                         Eigen::VectorXd& vs, viscous_solution& cur, std::string& why) {
+  const panel_geometry& g = sys.geometry();
   const int n = g.size();
   constexpr int max_passes = 80;
   // An interaction still changing the surface speed by more than 1e-3 after
@@ -617,36 +882,60 @@ viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>&
   constexpr double tolerance = 1e-5;
   double relax = 0.5, last_change = 1e300;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n), vs_now = vs;
-  viscous_solution cur = first;
+  cur = first;
   const Eigen::VectorXd sigma0 = sys.solve_sources(v0);
   for (int pass = 1; pass <= max_passes; ++pass) {
-    q += relax * (transpiration(g, cur) - q);
+    q += relax * (transpiration(g, cur, no_wake_te_gap) - q);
     const Eigen::VectorXd sigma = sigma0 + sys.solve_transpiration_sources(q * u_ref);
     const Eigen::VectorXd gamma = sys.solve_vortices(v0, sigma, extra);
     const Eigen::VectorXd vs_next = sys.surface_speed(v0, sigma, gamma, extra);
     const double change = (vs_next - vs_now).cwiseAbs().maxCoeff() / u_ref;
     vs_now = vs_next;
-    // Adaptive under-relaxation: a pass that does not reduce the change (a
-    // transition point hopping between stations) reduces the step.
     if (change > last_change) relax = std::max(0.05, 0.7 * relax);
     last_change = change;
     viscous_solution next = analyze_boundary_layers(g, vs_now, u_ref, alpha, o);
     if (!next.ok || !std::isfinite(change)) {
-      first.coupling_message = "displacement coupling failed at pass " + std::to_string(pass) + ": " +
-                               (next.ok ? std::string("non-finite surface speed") : next.message);
-      return first;
+      why = "failed at pass " + std::to_string(pass) + (next.ok ? std::string(": non-finite surface speed") : ": " + next.message);
+      return false;
     }
     cur = std::move(next);
     cur.coupling_iterations = pass;
     if (pass == check_pass && change > hopeless) break;
     if (change < tolerance) {
-      cur.coupling = viscous_coupling::displacement;
       vs = vs_now;
-      return cur;
+      return true;
     }
   }
-  first.coupling_message = "displacement coupling did not converge (surface speed still changing by " +
-                           fixed(last_change) + " U_ref after " + std::to_string(cur.coupling_iterations) + " passes)";
+  why = "did not converge (surface speed still changing by " + fixed(last_change) + " U_ref after " +
+        std::to_string(cur.coupling_iterations) + " passes)";
+  return false;
+}
+
+}  // namespace
+
+viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>& v0, const std::vector<vec2>& extra,
+                               double u_ref, double alpha, const viscous_options& o, Eigen::VectorXd& vs,
+                               const std::function<vec2(vec2)>& onset_velocity) {
+  const panel_geometry& g = sys.geometry();
+  viscous_solution first = analyze_boundary_layers(g, vs, u_ref, alpha, o);
+  first.coupling = viscous_coupling::none;
+  if (o.coupling == viscous_coupling::none || !first.ok) return first;
+  viscous_solution cur;
+  std::string why_wake, why_plain;
+  if (couple_with_wake(sys, v0, extra, u_ref, alpha, o, first, onset_velocity, vs, cur, why_wake)) {
+    cur.coupling = viscous_coupling::displacement;
+    cur.wake_coupled = true;
+    return cur;
+  }
+  const int wake_passes = cur.coupling_iterations;
+  if (couple_without_wake(sys, v0, extra, u_ref, alpha, o, first, vs, cur, why_plain)) {
+    cur.coupling = viscous_coupling::displacement;
+    cur.coupling_iterations += wake_passes;
+    cur.coupling_message = "coupled without the wake (the coupling with the wake " + why_wake + ")";
+    return cur;
+  }
+  first.coupling_iterations = wake_passes + cur.coupling_iterations;
+  first.coupling_message = "displacement coupling with the wake " + why_wake + "; without it " + why_plain;
   return first;
 }
 

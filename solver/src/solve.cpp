@@ -698,7 +698,9 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   r.reference_speed = c.cp_reference.stagnation_streamline ? up.speed : c.cp_reference.speed;
 
   // Boundary layers (and with displacement coupling the coupled surface speed).
-  if (c.viscous) r.viscous = solve_viscous(*sys, v0, extra, r.reference_speed, alpha, *c.viscous, vs);
+  if (c.viscous)
+    r.viscous = solve_viscous(*sys, v0, extra, r.reference_speed, alpha, *c.viscous, vs,
+                              [&onset](vec2 p) { return onset.velocity(p); });
 
   const double head2 = up.speed * up.speed, ref2 = r.reference_speed * r.reference_speed;
   Eigen::VectorXd cp(n);

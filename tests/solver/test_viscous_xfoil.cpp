@@ -58,7 +58,11 @@ void print_row(const std::string& code, double re, double a, const solve_result&
   std::printf("%s Re %.0e a %5.1f  cl %.4f/%.4f  cd %.5f/%.5f (%+5.1f%%)  cm %+.4f/%+.4f  xtr_u %.3f/%.3f  xtr_l %.3f/%.3f  %s\n",
               code.c_str(), re, a, r.cl, x.cl, v.cd, x.cd, 100 * (v.cd / x.cd - 1), r.cm_c4, x.cm,
               v.upper.transition_x.value_or(1.0), x.xtr_top, v.lower.transition_x.value_or(1.0), x.xtr_bot,
-              v.coupling == viscous_coupling::displacement ? "coupled" : ("uncoupled: " + v.coupling_message).c_str());
+              (v.coupling == viscous_coupling::displacement
+                   ? std::string(v.wake_coupled ? "coupled with wake" : "coupled without wake") + " (" +
+                         std::to_string(v.coupling_iterations) + " passes)"
+                   : "uncoupled: " + v.coupling_message)
+                  .c_str());
 }
 
 // Free transition, ncrit 9. Asserted where shearfoil returns a coupled
@@ -80,12 +84,22 @@ TEST(viscous_xfoil, free_transition_cd_and_transition_where_coupled) {
         ASSERT_NE(it, xf.end()) << "xfoil did not converge at " << code << " Re " << re << " alpha " << a;
         const xfoil_point& x = it->second;
         print_row(code, re, a, r, x);
-        // The symmetric-flow points always couple; at least they are asserted.
+        // The symmetric-flow points always couple; at least they are asserted
+        // (the 0012's with the wake).
         if (a == 0.0) {
           EXPECT_EQ(v.coupling, viscous_coupling::displacement) << v.coupling_message;
+          if (code == "0012") EXPECT_TRUE(v.wake_coupled) << v.coupling_message;
         }
         if (v.coupling != viscous_coupling::displacement) continue;
         const std::string at = code + " Re " + std::to_string(re) + " alpha " + std::to_string(a);
+        // Coupled with the wake (its displacement decambers the trailing
+        // edge), at the small angles where both layers stay attached with
+        // transition behind 5 % chord: Cl within 2 % (or 0.012 where |Cl| is
+        // small) and Cm within 0.01 of XFOIL.
+        if (v.wake_coupled && std::abs(a) <= 4.0) {
+          EXPECT_NEAR(r.cl, x.cl, std::max(0.02 * std::abs(x.cl), 0.012)) << at;
+          EXPECT_NEAR(r.cm_c4, x.cm, 0.01) << at;
+        }
         EXPECT_NEAR(v.cd / x.cd, 1.0, 0.10) << at;
         EXPECT_NEAR(v.upper.transition_x.value_or(1.0), x.xtr_top, 0.05) << at;
         EXPECT_NEAR(v.lower.transition_x.value_or(1.0), x.xtr_bot, 0.05) << at;

@@ -38,6 +38,7 @@
 // similarity H and theta; NACA sections are compared with XFOIL (live).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -86,7 +87,8 @@ viscous_solution analyze_boundary_layers(const panel_geometry& g, const Eigen::V
 // converged; otherwise it is left inviscid and the solution says why
 // (coupling_message, coupling = none).
 viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>& v0, const std::vector<vec2>& extra,
-                               double u_ref, double alpha, const viscous_options& o, Eigen::VectorXd& vs);
+                               double u_ref, double alpha, const viscous_options& o, Eigen::VectorXd& vs,
+                               const std::function<vec2(vec2)>& onset_velocity = {});
 
 // Drela-Giles closures, exposed for tests (H the kinematic shape factor,
 // rt = Re_theta).

@@ -53,6 +53,11 @@ struct viscous_solution {
   viscous_coupling coupling = viscous_coupling::none;
   int coupling_iterations = 0;
   std::string coupling_message;
+  // True when the coupling converged with the wake model (the decambering of
+  // the trailing edge and wake included); false when it converged only
+  // without it (coupling_message says so) or did not couple.
+  bool wake_coupled = false;
+  double wake_cd = 0.0;  // Squire-Young at the wake's end (wake_coupled only)
   int stagnation_panel = 0;  // the stagnation point lies between this panel's
                              // control point and the next one's
   double stagnation_s = 0.0; // its arc length from node 0 along the contour
