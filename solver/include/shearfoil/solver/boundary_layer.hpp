@@ -79,13 +79,26 @@ viscous_solution analyze_boundary_layers(const panel_geometry& g, const Eigen::V
 // velocity extra, as panel_system::surface_speed takes them), and with
 // o.coupling == displacement the transpiration iteration: sources whose normal
 // velocity is d(Ue delta*)/ds are added (so that V.n = d(Ue delta*)/ds on the
-// surface) and the vortices re-solved with the Kutta condition until the surface speed
-// changes by less than 1e-5 U_ref, under-relaxed (one half, reduced by 0.7
-// whenever a pass does not reduce the change), at most 80 passes, given up
-// after 40 when the change is still above 1e-3; no
-// transpiration on the last 2 % of chord (no wake model). vs is replaced by the coupled surface speed when the interaction
-// converged; otherwise it is left inviscid and the solution says why
-// (coupling_message, coupling = none).
+// surface) and the vortices re-solved with the Kutta condition (on the
+// surface speeds, which include the displacement effect), in two stages:
+//  1. with the wake: a straight line of source panels one chord long from
+//     the trailing edge along the onset there (onset_velocity; empty: the
+//     mean of v0 at the two trailing-edge panels), its layer in Squire &
+//     Young's wake model (no friction, H relaxing to 1 with the edge speed)
+//     from the two sides' trailing-edge theta and mass defect, its sources
+//     d(Ue delta*_w)/ds acting on the body as an extra velocity;
+//     transpiration on the whole chord; Anderson mixing (depth 5, 0.3);
+//     converged when the surface speed changes by less than 1e-4 U_ref, at
+//     most 60 passes, given up after 30 above 1e-2. The wake's edge speed is
+//     the panel solution's (held at least at the trailing-edge speed), without
+//     the perturbation vorticity of a rotational solve.
+//  2. if 1 did not converge, without the wake: no transpiration on the last
+//     2 % of chord, under-relaxed (one half, reduced by 0.7 whenever a pass
+//     does not reduce the change) to 1e-5 U_ref, at most 80 passes, given up
+//     after 40 above 1e-3 (coupling_message says so).
+// vs is replaced by the coupled surface speed when the interaction converged;
+// otherwise it is left inviscid and the solution says why (coupling_message,
+// coupling = none).
 viscous_solution solve_viscous(const panel_system& sys, const std::vector<vec2>& v0, const std::vector<vec2>& extra,
                                double u_ref, double alpha, const viscous_options& o, Eigen::VectorXd& vs,
                                const std::function<vec2(vec2)>& onset_velocity = {});
