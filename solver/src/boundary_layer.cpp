@@ -364,11 +364,47 @@ boundary_layer_side march_boundary_layer(const boundary_layer_input& in, double 
   // inverse step implies is used.
   bool turb_inverse = false;
   bool reattaching = false;  // from transition until the first direct step
+  // A direct turbulent step with step-size control on H: just after
+  // transition the layer relaxes from the laminar H (about 3) to the
+  // turbulent one (about 1.5) over a few tens of momentum thicknesses, a
+  // stiff transient that one trapezoidal step across a whole station
+  // interval gets wrong by an amount that depends on where x_tr falls
+  // between stations (the 160-panel outlier in docs/validation.md). A step
+  // whose H changes by more than turbulent_dh_max is split in halves (edge
+  // speed linear in s), up to 2^8 parts.
+  constexpr double turbulent_dh_max = 0.05;
+  std::function<bool(const station&, station&, int)> turbulent_direct = [&](const station& a, station& b,
+                                                                             int depth) -> bool {
+    station d = b;
+    if (!step(regime::turbulent, a, d, re, false)) return false;
+    if (depth >= 8 || std::abs(d.h - a.h) <= turbulent_dh_max) {
+      b = d;
+      return true;
+    }
+    station mid;
+    mid.s = 0.5 * (a.s + b.s);
+    mid.ue = 0.5 * (a.ue + b.ue);
+    mid.theta = a.theta;
+    mid.h = 0.5 * (a.h + d.h);
+    station end = b;
+    if (!turbulent_direct(a, mid, depth + 1)) {
+      b = d;
+      return true;
+    }
+    end.theta = mid.theta;
+    end.h = d.h;
+    if (!turbulent_direct(mid, end, depth + 1)) {
+      b = d;
+      return true;
+    }
+    b = end;
+    return true;
+  };
   auto turbulent_step = [&](const station& a, station& b) -> bool {
     station d = b;
     d.theta = a.theta;
     d.h = std::min(a.h, turbulent_h_sep);
-    if (step(regime::turbulent, a, d, re, false) && d.h <= turbulent_h_sep) {
+    if (turbulent_direct(a, d, 0) && d.h <= turbulent_h_sep) {
       b = d;
       turb_inverse = false;
       reattaching = false;
