@@ -31,13 +31,12 @@ solve_case naca(const char* code, double re, double alpha, int panels) {
 // changes by less than 1 % from 160 to 320 panels. (With displacement
 // coupling the change is 1-2.3 % where both converge, and larger where the
 // interaction converges at one paneling and not the other; see
-// docs/validation.md, as are alpha 8 deg at Re 1e6, transition near the
-// leading edge, where 160 -> 320 panels changes Cd by 1.1 % (0012) and 1.4 %
-// (2412).)
+// docs/validation.md.) alpha 8 deg puts transition near the leading edge,
+// where the turbulent march's step-size control on H matters most.
 TEST(viscous, uncoupled_drag_converges_under_panel_refinement) {
   for (const char* code : {"0012", "2412"})
     for (double re : {1e6, 3e6})
-      for (double a : {-4.0, 0.0, 4.0}) {
+      for (double a : {-4.0, 0.0, 4.0, 8.0}) {
         solve_case c160 = naca(code, re, a, 160), c320 = naca(code, re, a, 320);
         c160.viscous->coupling = c320.viscous->coupling = viscous_coupling::none;
         const solve_result coarse = solve(c160), fine = solve(c320);
