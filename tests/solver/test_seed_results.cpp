@@ -4,10 +4,12 @@
 // nor by the independent Euler solver (tests/support/euler_reference), which
 // agree with each other to a few percent (docs/validation.md): for that case
 // the print's U(y_inf) and zero-lift angle are asserted, and its lift is
-// recorded against the Euler solver, not the print. Where we do not reproduce
-// the seed's jets of Figs. 5.8-5.10 or the Fig. 5.14 linear downdraft, the
-// expected value stays the seed's and the test asserts the documented gap, so a
-// further drift either way fails (README.md, "Accuracy").
+// recorded against the Euler solver, not the print. The Fig. 5.14 linear
+// downdraft's print (-0.1067) and the Figs. 5.8-5.10 jets' prints are not
+// reproduced either: there the lift is asserted against an independent
+// reference (the exact constant-vorticity solution, tests/support/shear_exact,
+// for the linear drafts; the Euler solver for the jets) and the print's gap is
+// recorded in docs/validation.md, not asserted.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -15,6 +17,7 @@
 
 #include "shearfoil/solver.hpp"
 #include "support/euler_reference.hpp"
+#include "support/shear_exact.hpp"
 
 using namespace shearfoil::solver;
 using nlohmann::json;
@@ -62,27 +65,31 @@ solve_case from_setup(const json& s) {
   return c;
 }
 
-struct expectation {
-  const char* id;
-  double documented_gap;  // 0: must meet the seed's tolerance
-};
-class SeedCase : public ::testing::TestWithParam<expectation> {};
+namespace ex = shearfoil::testing;
+const ex::JoukowskiExact kCambered(-0.05, 0.05, 0.5);
+
+// The exact solution for a seed case's linear (or uniform) downdraft on the
+// uniform headwind U: u = U, v = -(V0 + k x) (x normalised, as the solver's
+// onset), constant vorticity -k, by the general linear onset of shear_exact.
+ex::LinearShearExact exact_draft(const json& setup) {
+  const json& d = setup.at("draft");
+  const double U = setup.at("onset").at("speed"), V0 = d.at("speed"), k = d.value("shear", 0.0);
+  const double sign = d.value("direction", "down") == "down" ? -1.0 : 1.0;
+  return ex::LinearShearExact::linearOnset(kCambered, {U, sign * V0, 0.0, 0.0, sign * k}, 0.0);
+}
+
+class SeedCase : public ::testing::TestWithParam<const char*> {};
 }  // namespace
 
 TEST_P(SeedCase, ReproducesThePublishedLiftAndUpstreamSpeed) {
-  const expectation e = GetParam();
-  const json& sc = find_case(e.id);
+  const json& sc = find_case(GetParam());
   const solve_result r = solve(from_setup(sc["setup"]));
   ASSERT_TRUE(r.status == solve_status::ok) << r.message;
   const double cl_seed = sc["seed"]["cl"], tol = sc["tolerance"]["cl_rel"];
   const double rel = r.cl / cl_seed - 1.0;
   RecordProperty("cl", std::to_string(r.cl));
   RecordProperty("cl_seed", std::to_string(cl_seed));
-  if (e.documented_gap == 0.0) {
-    EXPECT_LE(std::abs(rel), tol) << "cl " << r.cl << " seed " << cl_seed;
-  } else {
-    EXPECT_LE(std::abs(rel), e.documented_gap) << "cl " << r.cl << " seed " << cl_seed << " (documented gap)";
-  }
+  EXPECT_LE(std::abs(rel), tol) << "cl " << r.cl << " seed " << cl_seed;
   const double u_seed = sc["seed"]["u_inf"];
   const double u_tol = sc["tolerance"].value("u_inf_rel", 0.01);
   EXPECT_NEAR(r.u_upstream / u_seed, 1.0, u_tol) << r.u_upstream;
@@ -96,18 +103,10 @@ TEST_P(SeedCase, ReproducesThePublishedLiftAndUpstreamSpeed) {
 
 INSTANTIATE_TEST_SUITE_P(
     Dissertation, SeedCase,
-    ::testing::Values(expectation{"fig5.11-uniform", 0.0},
-                      expectation{"fig5.11-linear", 0.0}, expectation{"fig5.13-uniform-downdraft", 0.0},
-                      expectation{"fig5.13-linear-downdraft", 0.0}, expectation{"fig5.13-cosine-downdraft", 0.0},
-                      // Fig. 5.14 linear downdraft (constant vorticity, no
-                      // grid): -0.09598 at 100 panels, -10.04 % from the print
-                      // (-0.1067); panel-converged -0.09524 (50 to 800 panels:
-                      // -0.09864, -0.09598, -0.09537, -0.09525, -0.09524), so the
-                      // gap is the print's, 10.7 % converged. (Main before the
-                      // midpoint surface speed: within 10 % at 100 panels.)
-                      expectation{"fig5.14-linear-downdraft", 0.105}, expectation{"fig5.14-sine-downdraft", 0.0}),
+    ::testing::Values("fig5.11-uniform", "fig5.11-linear", "fig5.13-uniform-downdraft", "fig5.13-linear-downdraft",
+                      "fig5.13-cosine-downdraft", "fig5.14-sine-downdraft"),
     [](const auto& info) {
-      std::string s = info.param.id;
+      std::string s = info.param;
       for (char& ch : s)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return s;
@@ -140,20 +139,95 @@ TEST(SeedUniform, WithinTheExactPotentialFlowValue) {
   EXPECT_NEAR(r.cl / sc["exact_potential_flow"]["cl"].get<double>(), 1.0, 0.004);  // "within 0.4% of exact"
 }
 
-TEST(SeedGaussianJets, LiftReferredToU0AgainstFiniteDifferenceAndFiniteElementCodes) {
-  // Figs. 5.8-5.10: U = U0 (1 + a exp(-(y/d)^2)), Cl referred to U0 = 1.
-  // The a = 1, d = 1 jet agrees with both independent codes; the stronger and
-  // narrower jets come out 8-14% above them (documented gap).
+// Fig. 5.14 linear downdraft, v = -(0.8435 - 0.2 x) (speed and shear inferred
+// from the print's U(y_inf) = 6.277): constant vorticity, so the exact
+// conformal-mapping solution applies. The print's Cl -0.1067 is 12 % from the
+// exact -0.09526 on the same reference speed, and the panel solver agrees with
+// the exact value (docs/validation.md); the test asserts the exact value.
+TEST(SeedFig514LinearDraft, LiftAgainstTheExactConstantVorticitySolution) {
+  const json& sc = find_case("fig5.14-linear-downdraft");
+  const solve_case c = from_setup(sc["setup"]);
+  const solve_result r = solve(c);
+  ASSERT_EQ(r.status, solve_status::ok) << r.message;
+  EXPECT_EQ(r.iterations, 1);  // constant vorticity: no iteration
+  // As printed: U(y_inf), the onset speed on the square's inflow edge.
+  EXPECT_NEAR(r.u_upstream / sc["seed"]["u_inf"].get<double>(), 1.0, sc["tolerance"].value("u_inf_rel", 0.01));
+  const ex::LinearShearExact e = exact_draft(sc["setup"]);
+  EXPECT_NEAR(r.reference_speed / e.onsetSpeed({-0.5 * c.grid_domain.size, r.y_upstream}), 1.0, 1e-12);
+  const double Uref = r.reference_speed, U = sc["setup"]["onset"]["speed"];
+  const double cl_exact = e.pressureForces(Uref, Uref).cl;
+  // The draft's effect on Cl (same reference speed), the quantity the
+  // tolerance is relative to: measured error at 100 panels 0.99e-3 of it.
+  const double effect = cl_exact - kCambered.cl(0.0) * U * U / (Uref * Uref);
+  RecordProperty("cl", std::to_string(r.cl));
+  RecordProperty("cl_exact", std::to_string(cl_exact));
+  RecordProperty("cl_print", std::to_string(sc["seed"]["cl"].get<double>()));
+  EXPECT_NEAR(r.cl, cl_exact, 1.5e-3 * std::abs(effect)) << "effect " << effect;
+}
+
+// The lift a uniform or linear downdraft adds, Cl(draft) - Cl(no draft) with
+// Cl on the headwind speed, against the exact solution, for the seed's three
+// constant-vorticity drafts: the error falls with each doubling of the panels
+// and stays within the measured convergence (largest of the three, relative to
+// the increment: 1.24e-3, 4.46e-4, 1.98e-4 at 100, 200, 400 panels).
+class SeedLinearDraftIncrement : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SeedLinearDraftIncrement, LiftAddedByTheDraftMatchesTheExactSolution) {
+  const json& setup = find_case(GetParam())["setup"];
+  const double U = setup["onset"]["speed"];
+  const double exact = exact_draft(setup).pressureForces(U, U).cl - kCambered.cl(0.0);
+  const std::pair<int, double> bound[] = {{100, 1.5e-3}, {200, 6e-4}, {400, 3e-4}};
+  double prev = INFINITY;
+  for (const auto& [panels, tol] : bound) {
+    solve_case c = from_setup(setup);
+    c.panels.lower = c.panels.upper = panels / 2;
+    c.cp_reference = reference{false, U};
+    const solve_result r = solve(c);
+    c.vertical_draft.reset();
+    const solve_result r0 = solve(c);
+    ASSERT_EQ(r.status, solve_status::ok) << r.message;
+    ASSERT_EQ(r0.status, solve_status::ok) << r0.message;
+    const double e = std::abs((r.cl - r0.cl) / exact - 1.0);
+    RecordProperty("error_" + std::to_string(panels), std::to_string(e));
+    EXPECT_LT(e, tol) << panels << " panels, exact increment " << exact;
+    EXPECT_LT(e, prev) << panels << " panels: not converging";
+    prev = e;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Dissertation, SeedLinearDraftIncrement,
+    ::testing::Values("fig5.13-uniform-downdraft", "fig5.13-linear-downdraft", "fig5.14-linear-downdraft"),
+    [](const auto& info) {
+      std::string s = info.param;
+      for (char& ch : s)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return s;
+    });
+
+TEST(SeedGaussianJets, LiftReferredToU0AgainstTheEulerSolver) {
+  // Figs. 5.8-5.10: U = U0 (1 + a exp(-(y/d)^2)), Cl referred to U0 = 1, at
+  // the panel solver's defaults, against the independent Euler solver with
+  // the same datum (the stagnation-height layer wets the body). The print,
+  // the finite-difference and the finite-element values are recorded, not
+  // asserted: the strong and the narrow jet's are 5-8 % from the Euler solver
+  // (docs/validation.md). Tolerances: what the defaults achieve today
+  // (measured +0.20 %, +0.02 %, +1.75 %); the narrow jet is not yet within
+  // the 0.5 % of issue 8.
   for (const json& j : find_case("fig5.8-5.10-gaussian-jets")["seed"]) {
+    const double a = j["amplitude"], d = j["width"];
     solve_case c;
     c.shape = joukowski{{-0.05, 0.05}, 0.5};
-    c.onset = gaussian_jet{1.0, j["amplitude"], j["width"]};
+    c.onset = gaussian_jet{1.0, a, d};
     c.cp_reference = reference{false, 1.0};
     const solve_result r = solve(c);
     ASSERT_EQ(r.status, solve_status::ok) << r.message;
-    const double fd = j["finite_difference"];
-    const bool weak = j["amplitude"] == 1.0 && j["width"] == 1.0;
-    EXPECT_NEAR(r.cl / fd, 1.0, weak ? 0.02 : 0.15) << "a=" << j["amplitude"] << " d=" << j["width"] << " cl=" << r.cl;
+    const ex::EulerReference e(kCambered, ex::HeadwindProfile::gaussian(1.0, a, d), 0.0, {512, 48, 50.0});
+    const double cl_euler = e.cl(1.0);
+    const std::string tag = "a" + std::to_string(a) + "_d" + std::to_string(d);
+    RecordProperty("cl_" + tag, std::to_string(r.cl));
+    RecordProperty("cl_euler_" + tag, std::to_string(cl_euler));
+    EXPECT_NEAR(r.cl / cl_euler, 1.0, d < 1.0 ? 0.02 : 0.005) << "a=" << a << " d=" << d << " cl=" << r.cl;
     EXPECT_LT(r.iterations, 15);
   }
 }

@@ -527,3 +527,62 @@ TEST(supportKarmanTrefftz, LinearShearBoundaryKuttaCirculationAndDrag) {
 }
 
 }  // namespace
+
+namespace {
+using shearfoil::testing::LinearOnset;
+// The linear shear U = U0 + k n along alpha, in the general linear form.
+LinearOnset asLinearOnset(double U0, double k, double al) {
+  const double ca = std::cos(al), sa = std::sin(al);
+  return {U0 * ca, U0 * sa, -k * sa * ca, k * ca * ca, -k * sa * sa};
+}
+}  // namespace
+
+// The general linear onset (u = u0 + a X + b Y, v = v0 + c X - a Y) reproduces
+// every linear-shear case it contains to round-off, so the extension is the
+// same solution wherever the two overlap.
+TEST(supportLinearOnset, ReproducesTheLinearShearCasesToRoundOff) {
+  for (const JoukowskiExact& f : {cambered(), symmetric()}) {
+    for (double k : {-0.5, 0.3, 1.0}) {
+      for (double al : {-5.0, 0.0, 4.0, 10.0}) {
+        const LinearShearExact s(f, 1.0, k, al * kDeg);
+        const LinearShearExact g = LinearShearExact::linearOnset(f, asLinearOnset(1.0, k, al * kDeg), al * kDeg);
+        EXPECT_NEAR(g.onsetVorticity(), s.onsetVorticity(), 1e-15);
+        EXPECT_NEAR(g.logCoefficient(), s.logCoefficient(), 1e-9 * std::abs(s.logCoefficient()) + 1e-14);
+        EXPECT_NEAR(g.circulation(), s.circulation(), 1e-9 * std::abs(s.circulation()));
+        const PressureForces ps = s.pressureForces(1.0, 1.0), pg = g.pressureForces(1.0, 1.0);
+        EXPECT_NEAR(pg.cl, ps.cl, 1e-9 * std::abs(ps.cl));
+        EXPECT_NEAR(pg.cm_le, ps.cm_le, 1e-9 * std::abs(ps.cm_le) + 1e-13);
+        for (double t : {0.3, 1.7, 3.1, 4.4, 5.9}) EXPECT_NEAR(g.surfaceSpeed(t), s.surfaceSpeed(t), 1e-9);
+        EXPECT_NEAR(g.stagnationTheta(), s.stagnationTheta(), 1e-9);
+      }
+    }
+  }
+}
+
+// A linear vertical draft v = -(V0 + k X), u = U (vorticity -k): boundary
+// condition, Kutta, circulation (line integral vs 2 pi gamma - omega A), and
+// the exterior field's velocity and vorticity, all independently of the
+// linear-shear special case.
+TEST(supportLinearOnset, LinearDraftIsAnExactConstantVorticitySolution) {
+  const JoukowskiExact f = cambered();
+  for (double k : {-0.2, 0.2}) {
+    const LinearOnset on{6.0, -0.8435, 0.0, 0.0, -k};
+    const LinearShearExact s = LinearShearExact::linearOnset(f, on, 0.0);
+    EXPECT_DOUBLE_EQ(s.onsetVorticity(), -k);
+    double worst = 0.0;
+    for (int j = 0; j < 1000; ++j) worst = std::max(worst, std::abs(s.boundaryResidual(0.001 + 2.0 * kPi * j / 1000.0)));
+    EXPECT_LT(worst, 1e-13);
+    EXPECT_NEAR(s.dPsiDrho(f.thetaTE()), 0.0, 1e-12);
+    EXPECT_NEAR(s.circulationLineIntegral(), s.circulation(), 1e-9);
+    for (const Vec2 p : {Vec2{-0.3, 0.2}, Vec2{0.5, 0.3}, Vec2{1.2, -0.1}}) {
+      const double h = 1e-5;
+      const Vec2 v = s.velocity(p);
+      EXPECT_NEAR(v.x, (s.psiTotal({p.x, p.y + h}) - s.psiTotal({p.x, p.y - h})) / (2 * h), 1e-7);
+      EXPECT_NEAR(v.y, -(s.psiTotal({p.x + h, p.y}) - s.psiTotal({p.x - h, p.y})) / (2 * h), 1e-7);
+      const double H = 3e-4;  // U = 6: the 1e-3 step's truncation error is 1e-5
+      const double lap = (s.psiTotal({p.x + H, p.y}) + s.psiTotal({p.x - H, p.y}) + s.psiTotal({p.x, p.y + H}) +
+                          s.psiTotal({p.x, p.y - H}) - 4.0 * s.psiTotal(p)) / (H * H);
+      EXPECT_NEAR(-lap, s.onsetVorticity(), 1e-5);  // omega = -laplacian psi
+    }
+  }
+}

@@ -38,8 +38,26 @@ LinearShearExact::Local LinearShearExact::local(double theta) const {
 LinearShearExact::LinearShearExact(const JoukowskiExact& foil, double U0,
                                    double k, double alpha, int n_nodes)
     : foil_(foil), U0_(U0), k_(k), alpha_(alpha), n_nodes_(n_nodes) {
-  if (n_nodes < 64) throw std::invalid_argument("LinearShearExact: n_nodes < 64");
-  const int N = n_nodes;
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  on_ = {U0 * ca, U0 * sa, -k * sa * ca, k * ca * ca, -k * sa * sa};
+  solveSeries();
+}
+
+LinearShearExact::LinearShearExact(const JoukowskiExact& foil, const LinearOnset& onset,
+                                   double alpha, int n_nodes)
+    : foil_(foil), U0_(std::hypot(onset.u0, onset.v0)), k_(0.0), alpha_(alpha),
+      n_nodes_(n_nodes), general_(true), on_(onset) {
+  solveSeries();
+}
+
+LinearShearExact LinearShearExact::linearOnset(const JoukowskiExact& foil, const LinearOnset& onset,
+                                               double alpha, int n_nodes) {
+  return LinearShearExact(foil, onset, alpha, n_nodes);
+}
+
+void LinearShearExact::solveSeries() {
+  if (n_nodes_ < 64) throw std::invalid_argument("LinearShearExact: n_nodes < 64");
+  const int N = n_nodes_;
   std::vector<double> f(N);
   std::vector<cplx> root(N);  // e^{-2 pi i j / N}
   for (int j = 0; j < N; ++j) {
@@ -76,18 +94,33 @@ LinearShearExact::LinearShearExact(const JoukowskiExact& foil, double U0,
 }
 
 double LinearShearExact::psiOnset(Vec2 p) const {
+  if (general_)
+    return -on_.v0 * p.x + on_.u0 * p.y + 0.5 * (-on_.c * p.x * p.x + 2.0 * on_.a * p.x * p.y + on_.b * p.y * p.y);
   const double n = -p.x * std::sin(alpha_) + p.y * std::cos(alpha_);
   return U0_ * n + 0.5 * k_ * n * n;
 }
 
 double LinearShearExact::onsetSpeed(Vec2 p) const {
+  if (general_) {
+    const Vec2 v = onsetVelocity(p);
+    return std::hypot(v.x, v.y);
+  }
   const double n = -p.x * std::sin(alpha_) + p.y * std::cos(alpha_);
   return U0_ + k_ * n;
 }
 
 Vec2 LinearShearExact::onsetVelocity(Vec2 p) const {
+  if (general_) return {on_.u0 + on_.a * p.x + on_.b * p.y, on_.v0 + on_.c * p.x - on_.a * p.y};
   const double s = onsetSpeed(p);
   return {s * std::cos(alpha_), s * std::sin(alpha_)};
+}
+
+cplx LinearShearExact::onsetGradient(Vec2 p) const {
+  if (general_) {
+    const Vec2 v = onsetVelocity(p);
+    return {-v.y, v.x};
+  }
+  return cplx(0.0, 1.0) * onsetSpeed(p) * std::exp(cplx(0.0, alpha_));
 }
 
 double LinearShearExact::psiPrimeOnBody(double theta) const {
@@ -105,8 +138,7 @@ double LinearShearExact::boundaryResidual(double theta) const {
 double LinearShearExact::dPsiDrho(double theta) const {
   const cplx zt = foil_.zeta(theta);
   const cplx Z = foil_.mapNormalised(zt);
-  const double U = onsetSpeed({Z.real(), Z.imag()});
-  const cplx G = cplx(0.0, 1.0) * U * std::exp(cplx(0.0, alpha_));  // psi_X + i psi_Y
+  const cplx G = onsetGradient({Z.real(), Z.imag()});  // psi_X + i psi_Y
   const cplx dr = foil_.dZdzeta(zt) * std::exp(cplx(0.0, theta));   // dZ/d rho
   double s = (std::conj(G) * dr).real();
   const double a = foil_.a();
@@ -153,8 +185,7 @@ Vec2 LinearShearExact::velocity(Vec2 p) const {
 double LinearShearExact::tangentialVelocity(double theta) const {
   const Local l = local(theta);
   const cplx Z = foil_.mapNormalised(l.zeta);
-  const double U = onsetSpeed({Z.real(), Z.imag()});
-  const cplx G = cplx(0.0, 1.0) * U * std::exp(cplx(0.0, alpha_));
+  const cplx G = onsetGradient({Z.real(), Z.imag()});
   const double on = (std::conj(G) * l.E).real();  // (d psi_on/d rho)/|Z'|
   // (d psi'/d rho)/|Z'| = -(sigma/a) metric sum 2n Re(i c_n e^{i n m}) D_n,
   // D_n = sin(n delta/2)/sin(delta/2).
@@ -188,7 +219,7 @@ double LinearShearExact::cpNearest(Vec2 p, double Q, double Uref) const {
 }
 
 double LinearShearExact::circulation() const {
-  return 2.0 * kPi * gamma_ + k_ * foil_.areaNormalised();
+  return 2.0 * kPi * gamma_ - onsetVorticity() * foil_.areaNormalised();
 }
 
 double LinearShearExact::circulationLineIntegral(int n) const {

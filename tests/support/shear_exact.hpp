@@ -27,6 +27,15 @@
 // Cp = (Q^2 - q^2)/Uref^2 with a caller-given total-head speed Q. On a closed
 // body the constant Q^2 term integrates to zero in every force and moment,
 // so Cl, Cd and Cm depend on Uref only, never on Q.
+//
+// General linear onset (constant vorticity, e.g. a linear vertical draft):
+//   u = u0 + a X + b Y,  v = v0 + c X - a Y   (divergence free),
+//   psi_onset = -v0 X + u0 Y + (-c X^2 + 2 a X Y + b Y^2)/2,  omega0 = c - b.
+// The same series applies unchanged (the perturbation is still harmonic);
+// alpha then only sets the lift/drag axes of pressureForces. Built by
+// LinearShearExact::linearOnset; the linear-shear constructor is the special
+// case u0 = U0 cos(alpha), v0 = U0 sin(alpha), b = k cos^2, c = -k sin^2,
+// a = -k sin cos.
 #pragma once
 
 #include <vector>
@@ -35,6 +44,10 @@
 
 namespace shearfoil::testing {
 
+struct LinearOnset {
+  double u0 = 0.0, v0 = 0.0, a = 0.0, b = 0.0, c = 0.0;
+};
+
 class LinearShearExact {
  public:
   // n_nodes: Fourier nodes on the circle (>= 64; default 2048). Coefficients
@@ -42,16 +55,20 @@ class LinearShearExact {
   LinearShearExact(const JoukowskiExact& foil, double U0, double k,
                    double alpha, int n_nodes = 2048);
 
+  // General linear onset (see the header comment); alpha: lift/drag axes.
+  static LinearShearExact linearOnset(const JoukowskiExact& foil, const LinearOnset& onset,
+                                      double alpha, int n_nodes = 2048);
+
   const JoukowskiExact& foil() const { return foil_; }
   double U0() const { return U0_; }
   double k() const { return k_; }
   double alpha() const { return alpha_; }
-  double onsetVorticity() const { return -k_; }
+  double onsetVorticity() const { return general_ ? on_.c - on_.b : -k_; }
 
   // Onset field (normalised coordinates).
   double psiOnset(Vec2 p) const;
   Vec2 onsetVelocity(Vec2 p) const;
-  double onsetSpeed(Vec2 p) const;  // U0 + k n
+  double onsetSpeed(Vec2 p) const;  // U0 + k n (general onset: |velocity|)
 
   // Fourier data of f(theta) = -psi_onset on the body: c_0 .. c_M.
   const std::vector<cplx>& fourier() const { return c_; }
@@ -108,12 +125,17 @@ class LinearShearExact {
   // m, evaluated stably at the reduced angle.
   struct Local;
   Local local(double theta) const;
+  LinearShearExact(const JoukowskiExact& foil, const LinearOnset& onset, double alpha, int n_nodes);
+  void solveSeries();
+  cplx onsetGradient(Vec2 p) const;  // psi_X + i psi_Y of the onset
 
   JoukowskiExact foil_;
   double U0_, k_, alpha_;
   int n_nodes_;
   std::vector<cplx> c_;
   double gamma_ = 0.0;
+  bool general_ = false;
+  LinearOnset on_;  // the onset in general form (also set for linear shear)
 };
 
 }  // namespace shearfoil::testing
