@@ -87,8 +87,12 @@ paths:
       summary: Submit one case
       description: |
         Validates the case against the case schema and queues it. The queue priority is
-        the case's `priority` member (higher first; ties run oldest first), or the
-        `priority` query parameter, which overrides it. With an `Idempotency-Key`, the
+        the case's `priority` member (higher first), or the `priority` query parameter,
+        which overrides it. Within a priority the queue is fair between clients: a
+        client is the bearer token it sent (all holders of one token are one client),
+        else its address; clients with queued jobs take turns, one job each, and a
+        client's own jobs run oldest first, so another client's 1000-job batch delays a
+        single job by a few claims, not by the batch. With an `Idempotency-Key`, the
         same key with the same body (compared as JSON, not as bytes) answers 200 with the
         job created the first time; the same key with a different body answers 409.
         A stored wind field (`onset.field.type = "stored"`) is looked up now: an unknown id
@@ -177,7 +181,9 @@ paths:
         An array of 1..1000 cases. If any case is invalid, nothing is queued and the 422
         lists every failing field with pointers into the array ("/3/panels",
         "/1/onset/field/id" for an unknown stored wind field). Honours
-        `Idempotency-Key` and `priority` like POST /v1/jobs.
+        `Idempotency-Key` and `priority` like POST /v1/jobs. The batch's jobs queue as
+        one client's (POST /v1/jobs: they take turns with other clients' jobs of the
+        same priority).
       operationId: submitBatch
       security: [{}, {bearer: []}]
       parameters:
@@ -341,6 +347,44 @@ paths:
           content:
             text/plain:
               schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
+  /v1/jobs/{id}/bl:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      summary: Boundary layers of a viscous case, per surface from the stagnation point to the trailing edge
+      description: |
+        JSON by default: the result's `viscous` object (result.schema.json#/definitions/viscous:
+        status, cd, cd_friction, cd_pressure, transition, separation and the per-station arrays
+        x, s, ue, ue_inviscid, dstar, theta, h, cf, n, state of `upper` and `lower`) plus `id`.
+        CSV with `Accept: text/csv` or `?format=csv`: header
+        "surface,x,s,ue,dstar,theta,h,cf,n,state", one row per station, upper surface first
+        (LF line ends; the same as `shearfoil solve --bl-csv CASE.json`). Single and station
+        cases only (404 `not-a-single-case` for a sweep); 404 `not-viscous` when the case had
+        no `viscous` object.
+      operationId: getBoundaryLayers
+      parameters:
+        - name: format
+          in: query
+          schema: {type: string, enum: [json, csv]}
+      responses:
+        '200':
+          description: The boundary layers.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [id, status, upper, lower]
+                properties:
+                  id: {type: string}
+                  status: {type: string, enum: [ok, separated, failed]}
+                  upper: {type: object}
+                  lower: {type: object}
+            text/csv:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadParameter'}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/NotReady'}
   /v1/jobs/{id}/cancel:
@@ -682,7 +726,7 @@ components:
     Priority:
       name: priority
       in: query
-      description: Overrides the case's `priority` (higher runs first).
+      description: Overrides the case's `priority` (higher runs first; within a priority, clients take turns).
       schema: {type: integer, minimum: -100, maximum: 100}
   schemas:
     Status:

@@ -354,8 +354,11 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
 
   json slow = gaussian_case(81);  // many short iterations: seconds in all
   slow["iteration"] = {{"max", 1000}, {"tolerance", 1e-15}};
-  for (int round = 0; round < 3; ++round) {
-    const std::string id = submit(c, slow);
+  // Posts the slow case and its cancel to `front` (an API server with no
+  // workers) and measures until the job is canceled wherever it runs.
+  auto cancel_round = [&](child& front, const char* where) {
+    auto fc = front.client();
+    const std::string id = submit(fc, slow);
     ASSERT_FALSE(id.empty());
     const auto give_up = steady::now() + std::chrono::seconds(20);
     while (sql1(uri, "SELECT status FROM jobs WHERE id = " + id) != "running" && steady::now() < give_up)
@@ -363,21 +366,39 @@ TEST(ScaleOut, CancelReachesAWorkerInAnotherProcessWithinHalfASecond) {
     // Cancel at once: on an idle machine the iteration (Anderson mixing) can reach
     // its tolerance within 300 ms, and the job then succeeds before the cancel.
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // Polled on one open connection: a new one per poll would fork a server
+    // process each time, and on a busy machine that alone adds tens of ms.
+    PGconn* poll = PQconnectdb(uri.c_str());
+    ASSERT_EQ(PQstatus(poll), CONNECTION_OK) << PQerrorMessage(poll);
+    const std::string query = "SELECT status FROM jobs WHERE id = " + id;
+    auto status_now = [&] {
+      PGresult* q = PQexec(poll, query.c_str());
+      std::string out = PQresultStatus(q) == PGRES_TUPLES_OK && PQntuples(q) == 1 ? PQgetvalue(q, 0, 0) : "";
+      PQclear(q);
+      return out;
+    };
     const auto t0 = steady::now();
-    auto r = c.Post(("/v1/jobs/" + id + "/cancel").c_str());
+    auto r = fc.Post(("/v1/jobs/" + id + "/cancel").c_str());
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 202) << r->body;
-    while (sql1(uri, "SELECT status FROM jobs WHERE id = " + id) == "running" &&
-           steady::now() - t0 < std::chrono::seconds(10))
+    while (status_now() == "running" && steady::now() - t0 < std::chrono::seconds(10))
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     const double ms = std::chrono::duration<double, std::milli>(steady::now() - t0).count();
+    PQfinish(poll);
     EXPECT_EQ(sql1(uri, "SELECT status FROM jobs WHERE id = " + id), "canceled");
     // The requirement itself (LISTEN/NOTIFY takes it there in milliseconds;
     // the supervisor's 250 ms poll of the cancel flag is the fallback).
-    EXPECT_LT(ms, 500.0) << "cancel took " << ms << " ms";
-    std::printf("[ cancel   ] POST cancel -> job canceled in the worker process: %.0f ms\n", ms);
-  }
+    EXPECT_LT(ms, 500.0) << "cancel took " << ms << " ms (" << where << ")";
+    std::printf("[ cancel   ] POST cancel -> job canceled in %s: %.0f ms\n", where, ms);
+  };
+  for (int round = 0; round < 3; ++round) cancel_round(*api, "a worker process");
+  // The same when the job runs in the solver threads of another API server
+  // (`serve --workers 1`) and the cancel is posted to the first one.
   w->stop();
+  child serving({"serve", "--port", "0", "--workers", "1", "--db", uri}, dir.file("serving.log"));
+  ASSERT_TRUE(serving.wait_ready()) << serving.log_text();
+  for (int round = 0; round < 2; ++round) cancel_round(*api, "another API server's workers");
+  serving.stop();
   api->stop();
 }
 
@@ -395,7 +416,9 @@ TEST(ScaleOut, ProcessesStartingTogetherMigrateOnceAndANewerSchemaIsRefusedWithO
   for (int i = 0; i < 3; ++i)
     all.push_back(std::make_unique<child>(std::vector<std::string>{"worker", "--db", uri}, dir.file("w" + std::to_string(i))));
   for (auto& p : all) EXPECT_TRUE(p->wait_ready()) << p->log_text();
-  EXPECT_EQ(sql1(uri, "SELECT count(*) FROM shearfoil_schema"), "1");
+  // Each migration once (this program has 2), however many processes raced.
+  EXPECT_EQ(sql1(uri, "SELECT count(*) FROM shearfoil_schema"), "2");
+  EXPECT_EQ(sql1(uri, "SELECT count(DISTINCT version) FROM shearfoil_schema"), "2");
   for (auto& p : all) p->stop();
 
   sql(uri, "INSERT INTO shearfoil_schema VALUES (99, 0, 'a newer shearfoil')");
@@ -411,7 +434,7 @@ TEST(ScaleOut, ProcessesStartingTogetherMigrateOnceAndANewerSchemaIsRefusedWithO
     for (std::string line; std::getline(lines, line);)
       if (!line.empty() && line[0] != '{') {
         ++plain;
-        EXPECT_NE(line.find("has schema version 99, newer than this program's 1"), std::string::npos) << line;
+        EXPECT_NE(line.find("has schema version 99, newer than this program's 2"), std::string::npos) << line;
       }
     EXPECT_EQ(plain, 1) << log;
   }
