@@ -66,6 +66,8 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
   // Vortex normal influence D^n = -I^t at the collocation points (RCP); the
   // Kutta row is the Kutta functional of D^t = I^n at the midpoints.
   Eigen::MatrixXd D = -collocation_tangential_influence(g);
+  te_w0_ = g.length[0] / (g.length[0] + g.length[n - 1]);
+  D.row(0) = te_w0_ * D.row(0) + (1.0 - te_w0_) * D.row(n - 1);
   D.row(n - 1) = kutta_w_.transpose() * m_.In;
   vortex_lu_.compute(D);
   const double rs = source_lu_.rcond(), rv = vortex_lu_.rcond();
@@ -152,6 +154,11 @@ Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const 
   for (int i = 0; i < n; ++i) {
     vt[i] += dot(v0[i], g_.tangent(i));
     if (has_extra) vt[i] += dot(extra[i], g_.tangent(i));
+  }
+  {
+    double rn = -(dot(mean, en_) - shift) * dot(en_, g_.normal(n - 1));
+    if (has_extra) rn -= dot(extra[n - 1], g_.normal(n - 1));
+    r[0] = te_w0_ * r[0] + (1.0 - te_w0_) * rn;
   }
   r[n - 1] = -kutta_w_.dot(vt);
   return vortex_lu_.solve(r);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "shearfoil/solver/solve.hpp"
 
@@ -50,6 +51,47 @@ TEST(viscous, uncoupled_drag_converges_under_panel_refinement) {
 
 // A linear shear U = U0 + K n with K -> 0 gives the uniform-flow boundary
 // layers (the thin-layer model sees only the edge speed).
+// Mirror symmetry: the NACA 0012 paneled symmetrically (node k is the mirror
+// of node N - k) in uniform flow at -alpha is the mirror image of the flow at
+// +alpha, so Cl and Cm must be odd in alpha, Cd even, and the transition
+// points swap sides. The coupled iteration at -alpha is the mirror of the one
+// at +alpha pass by pass, so the difference is round-off (measured: at most
+// 2.4e-13 in Cl, 5e-14 in Cm; before the trailing-edge pair's normal rows were
+// combined symmetrically in the vortex system it was 4.4e-3 in Cl at 2 deg,
+// Re 1e6). Inviscid and uncoupled results are checked the same way.
+TEST(viscous, symmetric_section_is_odd_in_alpha) {
+  constexpr double tol = 1e-10;
+  for (double re : {1e6, 3e6})
+    for (double a : {2.0, 4.0})
+      for (auto coupling : {viscous_coupling::none, viscous_coupling::displacement}) {
+        solve_case cp = naca("0012", re, a, 160), cm = naca("0012", re, -a, 160);
+        cp.viscous->coupling = cm.viscous->coupling = coupling;
+        const solve_result p = solve(cp), m = solve(cm);
+        ASSERT_EQ(p.status, solve_status::ok) << p.message;
+        ASSERT_EQ(m.status, solve_status::ok) << m.message;
+        ASSERT_TRUE(p.viscous && m.viscous);
+        const viscous_solution &vp = *p.viscous, &vm = *m.viscous;
+        ASSERT_TRUE(vp.ok && vm.ok) << vp.message << vm.message;
+        const std::string at = "Re " + std::to_string(re) + " alpha " + std::to_string(a) +
+                               (coupling == viscous_coupling::none ? " uncoupled" : " coupled");
+        // The same interaction outcome on both sides (coupled with the wake at
+        // these angles, 20-31 passes).
+        EXPECT_EQ(vp.coupling, vm.coupling) << at;
+        EXPECT_EQ(vp.wake_coupled, vm.wake_coupled) << at;
+        EXPECT_EQ(vp.coupling_iterations, vm.coupling_iterations) << at;
+        if (coupling == viscous_coupling::displacement && !(re == 1e6 && a == 4.0)) {
+          EXPECT_EQ(vp.coupling, viscous_coupling::displacement) << at << ": " << vp.coupling_message;
+          EXPECT_TRUE(vp.wake_coupled) << at;
+        }
+        EXPECT_NEAR(p.cl + m.cl, 0.0, tol * std::abs(p.cl)) << at;
+        EXPECT_NEAR(p.cm_c4 + m.cm_c4, 0.0, tol * std::abs(p.cl)) << at;
+        EXPECT_NEAR(vp.cd, vm.cd, tol * vp.cd) << at;
+        EXPECT_NEAR(vp.cd_friction, vm.cd_friction, tol * vp.cd) << at;
+        EXPECT_NEAR(vp.upper.transition_x.value_or(1.0), vm.lower.transition_x.value_or(1.0), tol) << at;
+        EXPECT_NEAR(vp.lower.transition_x.value_or(1.0), vm.upper.transition_x.value_or(1.0), tol) << at;
+      }
+}
+
 TEST(viscous, linear_shear_with_vanishing_shear_is_uniform_flow) {
   for (double a : {0.0, 4.0}) {
     solve_case u = naca("2412", 1e6, a, 160);

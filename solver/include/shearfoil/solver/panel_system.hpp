@@ -81,6 +81,7 @@ class panel_system {
   const panel_geometry& g_;
   influence_matrices m_;
   Eigen::PartialPivLU<Eigen::MatrixXd> source_lu_, vortex_lu_;
+  double te_w0_ = 0.5;  // weight of the first panel's row in the trailing-edge pair's normal row
   vec2 et_, en_;  // unit vectors along and normal to the zero-lift line
   Eigen::VectorXd sigma_normal_;  // sources of a unit onset along en_
   Eigen::VectorXd kutta_w_;       // weights of the Kutta functional on the surface speeds
