@@ -855,7 +855,7 @@ bool couple_with_wake(const panel_system& sys, const std::vector<vec2>& v0, cons
   constexpr double hopeless = 1e-2, tolerance = 1e-4;
   Eigen::VectorXd x(n + m);
   {
-    const wake_layer wl = wake_of(first, sigma0, sys.solve_vortices(v0, sigma0, extra), Eigen::VectorXd::Zero(m));
+    const wake_layer wl = wake_of(first, sigma0, sys.solve_vortices_symmetric(v0, sigma0, extra), Eigen::VectorXd::Zero(m));
     x.head(n) = 0.3 * transpiration(g, first, 0.0);
     x.tail(m) = 0.3 * wake_sources(wl);
   }
@@ -872,7 +872,7 @@ bool couple_with_wake(const panel_system& sys, const std::vector<vec2>& v0, cons
         extra_w[i].y += extra[i].y;
       }
     }
-    const Eigen::VectorXd gamma = sys.solve_vortices(v0, sigma, extra_w);
+    const Eigen::VectorXd gamma = sys.solve_vortices_symmetric(v0, sigma, extra_w);
     const Eigen::VectorXd vs_next = sys.surface_speed(v0, sigma, gamma, extra_w);
     change = (vs_next - vs_now).cwiseAbs().maxCoeff() / u_ref;
     vs_now = vs_next;
@@ -923,7 +923,7 @@ bool couple_without_wake(const panel_system& sys, const std::vector<vec2>& v0, c
   for (int pass = 1; pass <= max_passes; ++pass) {
     q += relax * (transpiration(g, cur, no_wake_te_gap) - q);
     const Eigen::VectorXd sigma = sigma0 + sys.solve_transpiration_sources(q * u_ref);
-    const Eigen::VectorXd gamma = sys.solve_vortices(v0, sigma, extra);
+    const Eigen::VectorXd gamma = sys.solve_vortices_symmetric(v0, sigma, extra);
     const Eigen::VectorXd vs_next = sys.surface_speed(v0, sigma, gamma, extra);
     const double change = (vs_next - vs_now).cwiseAbs().maxCoeff() / u_ref;
     vs_now = vs_next;

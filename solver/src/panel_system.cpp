@@ -11,8 +11,12 @@ namespace {
 double dot(vec2 a, vec2 b) { return a.x * b.x + a.y * b.y; }
 }  // namespace
 
-panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
+panel_system::panel_system(const panel_geometry& g, double zero_lift_angle, const std::atomic<bool>* cancel)
     : g_(g), m_(control_point_influence(g)) {
+  const auto check_cancel = [cancel] {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw set_up_canceled{};
+  };
+  check_cancel();
   // Zero-lift line: the onset direction of zero lift, (cos a0, sin a0).
   et_ = {std::cos(zero_lift_angle), std::sin(zero_lift_angle)};
   en_ = {-std::sin(zero_lift_angle), std::cos(zero_lift_angle)};
@@ -34,6 +38,7 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
     S(n - 1, n - 1) = -1.0;
   }
   source_lu_.compute(S);
+  check_cancel();
   // Kutta functional: the signed surface speeds of the two trailing-edge
   // panels, each extrapolated linearly in arc length from the midpoints of the
   // last two panels on its side to the trailing edge, summed (eq. 4.8 imposes
@@ -66,10 +71,16 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
   // Vortex normal influence D^n = -I^t at the collocation points (RCP); the
   // Kutta row is the Kutta functional of D^t = I^n at the midpoints.
   Eigen::MatrixXd D = -collocation_tangential_influence(g);
+  // The mirror-symmetric variant (solve_vortices_symmetric): row 1 is the
+  // length-weighted mean of the two trailing-edge panels' normal rows.
   te_w0_ = g.length[0] / (g.length[0] + g.length[n - 1]);
-  D.row(0) = te_w0_ * D.row(0) + (1.0 - te_w0_) * D.row(n - 1);
+  Eigen::MatrixXd Ds = D;
+  Ds.row(0) = te_w0_ * D.row(0) + (1.0 - te_w0_) * D.row(n - 1);
+  Ds.row(n - 1) = kutta_w_.transpose() * m_.In;
+  vortex_sym_lu_.compute(Ds);
   D.row(n - 1) = kutta_w_.transpose() * m_.In;
   vortex_lu_.compute(D);
+  check_cancel();
   const double rs = source_lu_.rcond(), rv = vortex_lu_.rcond();
   if (!(rs > 1e-15) || !(rv > 1e-15))
     throw std::runtime_error("panel system is singular (reciprocal condition " + std::to_string(std::min(rs, rv)) + ")");
@@ -138,6 +149,16 @@ Eigen::VectorXd panel_system::solve_transpiration_sources(const Eigen::VectorXd&
 
 Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
                                              const std::vector<vec2>& extra) const {
+  return vortex_solve(v0, sigma, extra, false);
+}
+
+Eigen::VectorXd panel_system::solve_vortices_symmetric(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                                                       const std::vector<vec2>& extra) const {
+  return vortex_solve(v0, sigma, extra, true);
+}
+
+Eigen::VectorXd panel_system::vortex_solve(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                                           const std::vector<vec2>& extra, bool symmetric) const {
   const int n = g_.size();
   const bool has_extra = !extra.empty();
   Eigen::VectorXd r(n);
@@ -155,13 +176,13 @@ Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const 
     vt[i] += dot(v0[i], g_.tangent(i));
     if (has_extra) vt[i] += dot(extra[i], g_.tangent(i));
   }
-  {
+  if (symmetric) {
     double rn = -(dot(mean, en_) - shift) * dot(en_, g_.normal(n - 1));
     if (has_extra) rn -= dot(extra[n - 1], g_.normal(n - 1));
     r[0] = te_w0_ * r[0] + (1.0 - te_w0_) * rn;
   }
   r[n - 1] = -kutta_w_.dot(vt);
-  return vortex_lu_.solve(r);
+  return symmetric ? vortex_sym_lu_.solve(r) : vortex_lu_.solve(r);
 }
 
 Eigen::VectorXd panel_system::surface_speed(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,

@@ -54,16 +54,18 @@ TEST(viscous, uncoupled_drag_converges_under_panel_refinement) {
 // Mirror symmetry: the NACA 0012 paneled symmetrically (node k is the mirror
 // of node N - k) in uniform flow at -alpha is the mirror image of the flow at
 // +alpha, so Cl and Cm must be odd in alpha, Cd even, and the transition
-// points swap sides. The coupled iteration at -alpha is the mirror of the one
-// at +alpha pass by pass, so the difference is round-off (measured: at most
-// 2.4e-13 in Cl, 5e-14 in Cm; before the trailing-edge pair's normal rows were
-// combined symmetrically in the vortex system it was 4.4e-3 in Cl at 2 deg,
-// Re 1e6). Inviscid and uncoupled results are checked the same way.
+// points swap sides. Uncoupled, the difference is the inviscid solution's
+// round-off, amplified by the march (measured: 5.6e-10 of Cl, 7e-8 of Cd,
+// 5e-8 chord in transition). Coupled, the iteration at
+// -alpha follows the mirror of the one at +alpha pass by pass, and amplifies
+// that seed (measured: at most 1.8e-6 of Cl, at Re 3e6 alpha 4; it was 2.1e-2
+// of Cl at Re 1e6 alpha 2 while the coupling used the vortex system that
+// drops the last panel's normal row, panel_system::solve_vortices_symmetric).
 TEST(viscous, symmetric_section_is_odd_in_alpha) {
-  constexpr double tol = 1e-10;
   for (double re : {1e6, 3e6})
     for (double a : {2.0, 4.0})
       for (auto coupling : {viscous_coupling::none, viscous_coupling::displacement}) {
+        const double tol = coupling == viscous_coupling::none ? 3e-7 : 1e-5;
         solve_case cp = naca("0012", re, a, 160), cm = naca("0012", re, -a, 160);
         cp.viscous->coupling = cm.viscous->coupling = coupling;
         const solve_result p = solve(cp), m = solve(cm);

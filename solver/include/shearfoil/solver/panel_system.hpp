@@ -30,6 +30,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <atomic>
 #include <vector>
 
 #include "shearfoil/solver/geometry.hpp"
@@ -37,11 +38,16 @@
 
 namespace shearfoil::solver {
 
+// Thrown by a set-up step that saw its cancel flag raised.
+struct set_up_canceled {};
+
 class panel_system {
  public:
   // zero_lift_angle: angle of attack of zero lift (radians, negative for
-  // positive camber). Throws std::runtime_error when a matrix is singular.
-  panel_system(const panel_geometry& g, double zero_lift_angle);
+  // positive camber). Throws std::runtime_error when a matrix is singular,
+  // and set_up_canceled when `cancel` is raised (read between the influence
+  // matrices and each of the two LU factorisations).
+  panel_system(const panel_geometry& g, double zero_lift_angle, const std::atomic<bool>* cancel = nullptr);
 
   // Source strengths for onset velocities v0 at the control points (eq. 2.20),
   // with the Kutta-compatible split of split_sources().
@@ -61,6 +67,17 @@ class panel_system {
   // the perturbation vorticity at the control points (empty for none).
   Eigen::VectorXd solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
                                  const std::vector<vec2>& extra) const;
+  // The same with the two trailing-edge panels' normal rows replaced by their
+  // length-weighted mean (and the Kutta row), instead of dropping the last
+  // panel's: the system is then mirror-equivariant. solve_vortices answers a
+  // change of the Kutta row that does not scale with the onset (the viscous
+  // coupling's transpiration and wake) with a trailing-edge sawtooth that is
+  // not (gamma_1 = +0.159, gamma_N = -0.336 per unit Kutta residual, NACA
+  // 0012, 160 panels), which made the coupled 0012's Cl differ by 4.4e-3
+  // between +-2 deg. Used by the viscous coupling (solve_viscous); for the
+  // inviscid 0012 and 2412 at 160 panels both give the same Cl to 1e-6.
+  Eigen::VectorXd solve_vortices_symmetric(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                                           const std::vector<vec2>& extra) const;
   // Tangential surface velocity at the control points (eq. 3.45).
   Eigen::VectorXd surface_speed(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
                                 const Eigen::VectorXd& gamma, const std::vector<vec2>& extra) const;
@@ -80,8 +97,10 @@ class panel_system {
  private:
   const panel_geometry& g_;
   influence_matrices m_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> source_lu_, vortex_lu_;
-  double te_w0_ = 0.5;  // weight of the first panel's row in the trailing-edge pair's normal row
+  Eigen::VectorXd vortex_solve(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                               const std::vector<vec2>& extra, bool symmetric) const;
+  Eigen::PartialPivLU<Eigen::MatrixXd> source_lu_, vortex_lu_, vortex_sym_lu_;
+  double te_w0_ = 0.5;  // weight of the first trailing-edge panel's normal row (symmetric variant)
   vec2 et_, en_;  // unit vectors along and normal to the zero-lift line
   Eigen::VectorXd sigma_normal_;  // sources of a unit onset along en_
   Eigen::VectorXd kutta_w_;       // weights of the Kutta functional on the surface speeds
