@@ -14,6 +14,7 @@
 
 #include "contract/cost_model.hpp"
 #include "service/api_support.hpp"
+#include "service/connections.hpp"
 #include "service/http_routes.hpp"
 #include "service/problem.hpp"
 #include "service/stored_wind_fields.hpp"
@@ -117,7 +118,7 @@ bool query_priority(const Request& req, Response& res, std::optional<int>& prior
 
 // Reads the Idempotency-Key header; false (with a 400) when it is malformed.
 bool idempotency_key(const Request& req, Response& res, std::optional<std::string>& key) {
-  if (!req.has_header("Idempotency-Key")) return true;
+  if (!req.has_header("Idempotency-Key") && !request_had_empty_header("idempotency-key")) return true;
   std::string k = req.get_header_value("Idempotency-Key");
   bool ok = !k.empty() && k.size() <= 255;
   for (unsigned char ch : k) ok = ok && ch >= 0x20 && ch < 0x7f;

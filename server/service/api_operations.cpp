@@ -68,15 +68,28 @@ void result_schema(const route_call& call) {
 
 void healthz(const route_call& call) { send_json(call.res, 200, {{"status", "ok"}}); }
 
+// How long a write failure for lack of space makes readiness probe for room,
+// and how much room it asks for.
+constexpr std::int64_t full_memory_ms = 10 * 60 * 1000;
+constexpr std::size_t probe_room = 64u << 10;
+
 void readyz(const route_call& call) {
   if (call.ctx.draining) {
     write_problem(call.res, {503, "draining", "Shutting down", "the server is draining"});
     return;
   }
+  // After a write failed for lack of space (507) the probe must also find
+  // room for a few pages: a tiny write can still fit in a database that
+  // refuses every job and upload.
+  job_store& store = call.ctx.store;
+  const std::int64_t full_ms = store.last_full_ms();
+  const bool recently_full = full_ms > 0 && store.now_ms() - full_ms < full_memory_ms;
   try {
-    call.ctx.store.probe_writable();
+    store.probe_writable(recently_full ? probe_room : 0);
   } catch (const store_error& e) {
-    write_problem(call.res, {503, "database-not-writable", "Database not writable", e.what()});
+    call.res.set_header("Retry-After", "5");
+    write_problem(call.res, {503, e.disk_full() ? "database-full" : "database-not-writable",
+                             e.disk_full() ? "Database full" : "Database not writable", e.what()});
     return;
   }
   send_json(call.res, 200, {{"status", "ready"}});

@@ -4,6 +4,7 @@
 // text at all is a 400 here; what it says about the grid is the contract's to
 // judge (422, parse_windfield / windfield_from_csv). Representations: see
 // stored_wind_fields.hpp.
+#include <algorithm>
 #include <cctype>
 
 #include "contract/wind_field.hpp"
@@ -125,17 +126,55 @@ void list_wind_fields(const route_call& call) {
   send_json(res, 200, body);
 }
 
+// The body is streamed from one copy of the document shared by every request
+// reading that field at the same time (shared_windfield_document), 64 KiB per
+// write: 64 concurrent GETs of an 8.5 MB field hold one 8.5 MB copy, not 64.
 void get_wind_field(const route_call& call) {
   const auto& [c, req, res, id_text] = call;
   auto id = parse_windfield_id(id_text);
-  auto record = id ? c.store.get_windfield(*id, true) : std::nullopt;
-  if (!record) {
+  std::shared_ptr<const std::string> body = id ? shared_windfield_document(c.store, *id) : nullptr;
+  if (!body) {
     write_problem(res, {404, "windfield-not-found", "Wind field not found",
                         "no wind field with id '" + id_text + "'"});
     return;
   }
   res.status = 200;
-  res.set_content(windfield_document_text(*record), "application/json");
+  const std::size_t size = body->size();
+  res.set_content_provider(size, "application/json",
+                           [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             constexpr std::size_t chunk = 64u << 10;
+                             return sink.write(body->data() + offset, std::min(length, chunk));
+                           });
+}
+
+// DELETE /v1/windfields/{id}: 204, 404, or 409 while queued or running jobs name it.
+void delete_wind_field(const route_call& call) {
+  const auto& [c, req, res, id_text] = call;
+  auto id = parse_windfield_id(id_text);
+  auto outcome = id ? c.store.remove_windfield(*id) : windfield_remove_result{};
+  switch (outcome.outcome) {
+    case windfield_remove_result::not_found:
+      write_problem(res, {404, "windfield-not-found", "Wind field not found",
+                          "no wind field with id '" + id_text + "'"});
+      return;
+    case windfield_remove_result::in_use: {
+      nlohmann::json jobs = nlohmann::json::array();
+      std::string named;
+      for (auto j : outcome.jobs) {
+        jobs.push_back(std::to_string(j));
+        named += (named.empty() ? "" : ", ") + std::to_string(j);
+      }
+      write_problem(res, {409, "windfield-in-use", "Wind field in use",
+                          "wind field '" + id_text + "' is named by queued or running jobs (" + named +
+                              (outcome.jobs.size() >= 10 ? ", ..." : "") +
+                              "); cancel them or wait until they finish, then delete it",
+                          {{"jobs", std::move(jobs)}}});
+      return;
+    }
+    case windfield_remove_result::removed:
+      res.status = 204;
+      return;
+  }
 }
 
 }  // namespace
@@ -143,7 +182,7 @@ void get_wind_field(const route_call& call) {
 std::vector<route> wind_field_routes() {
   return {
       {"/v1/windfields", {{"GET", list_wind_fields}, {"POST", post_wind_field}}, /*wind_field_upload=*/true},
-      {"/v1/windfields/{id}", {{"GET", get_wind_field}}},
+      {"/v1/windfields/{id}", {{"GET", get_wind_field}, {"DELETE", delete_wind_field}}},
   };
 }
 

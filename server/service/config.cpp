@@ -75,6 +75,10 @@ std::string config_usage(bool worker) {
          "  --public-name N[,N...]  host names clients use besides the bound address; other\n"
          "                    Host headers get 403 (SHEARFOIL_PUBLIC_NAMES, default none)\n"
          "  --protect-reads   with --api-token, GET needs the token too (SHEARFOIL_PROTECT_READS=1)\n"
+         "  --windfield-quota-mb MB  largest total size of the stored wind fields; an upload\n"
+         "                    beyond it is 507 (SHEARFOIL_WINDFIELD_QUOTA_MB, default 1024; 0: none)\n"
+         "  --db-lock-timeout SECONDS  SQLite: how long a write waits for the database's write\n"
+         "                    lock before answering 503 + Retry-After (SHEARFOIL_DB_LOCK_TIMEOUT, default 1)\n"
          "  log level from SPDLOG_LEVEL (default info); logs are JSON lines on stderr\n";
 }
 
@@ -93,9 +97,13 @@ config_result parse_config(int argc, const char* const* argv,
       {"--max-batch-cost", "SHEARFOIL_MAX_BATCH_COST"},
       {"--public-name", "SHEARFOIL_PUBLIC_NAMES"},
       {"--db-pool", "SHEARFOIL_DB_POOL"}, {"--lease", "SHEARFOIL_LEASE"},
+      {"--windfield-quota-mb", "SHEARFOIL_WINDFIELD_QUOTA_MB"},
+      {"--db-lock-timeout", "SHEARFOIL_DB_LOCK_TIMEOUT"},
   };
   // What `shearfoil worker` takes (it has no HTTP side).
-  auto applies = [worker](std::size_t i) { return !worker || i == 2 || i == 3 || i == 6 || i == 11 || i >= 15; };
+  auto applies = [worker](std::size_t i) {
+    return !worker || i == 2 || i == 3 || i == 6 || i == 11 || i == 15 || i == 16;
+  };
   const char* const command = worker ? "worker" : "serve";
   config_result out;
   service_config cfg;
@@ -217,6 +225,12 @@ config_result parse_config(int argc, const char* const* argv,
       return out;
     }
     cfg.lease_seconds = l;
+  }
+  if (!seconds_value(17, 0, 1e9, cfg.windfield_quota_mb)) return out;
+  if (values[18]) {
+    double t = 0;
+    if (!seconds_value(18, 0.01, 60, t)) return out;
+    cfg.busy_timeout_ms = static_cast<int>(std::lround(t * 1000));
   }
   const bool postgres = cfg.db_path.starts_with("postgresql://") || cfg.db_path.starts_with("postgres://");
   if (worker) {

@@ -23,10 +23,13 @@
 //   --max-batch-cost C            SHEARFOIL_MAX_BATCH_COST            see cost_model.hpp
 //   --public-name N[,N...]        SHEARFOIL_PUBLIC_NAMES              none; host names besides the bound address
 //   --protect-reads               SHEARFOIL_PROTECT_READS=1           reads need the token too
+//   --windfield-quota-mb MB       SHEARFOIL_WINDFIELD_QUOTA_MB        1024; stored wind fields in all (0: none)
+//   --db-lock-timeout S           SHEARFOIL_DB_LOCK_TIMEOUT           1; SQLite write-lock wait, then 503
 //   log level: SPDLOG_LEVEL (trace, debug, info, warn, error, critical, off)
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -51,6 +54,7 @@ struct service_config {
   double max_batch_cost = 0.0;            // 0: cost_model's default
   std::vector<std::string> public_names;  // browser_guard.hpp
   bool protect_reads = false;             // GET needs the token too (when one is set)
+  double windfield_quota_mb = 1024.0;     // total size of stored wind-field documents (MB = 10^6 bytes); 0: none
   int db_pool = 8;
   double lease_seconds = 30.0;
   // `shearfoil worker`: solver threads and their supervisor only, no HTTP port.
@@ -60,7 +64,8 @@ struct service_config {
   int max_batch = 1000;
   std::size_t max_windfield_body = 16u << 20;  // POST /v1/windfields: 16 MiB (a 250000-node grid is ~10 MB of JSON)
   int max_attempts = 3;
-  int busy_timeout_ms = 5000;  // SQLite busy_timeout: waiting on another process's write lock
+  int busy_timeout_ms = 1000;  // SQLite: the longest wait for the write lock (--db-lock-timeout), then 503
+  std::optional<std::int64_t> max_db_pages;  // SQLite PRAGMA max_page_count: a database that fills up, for tests
   double progress_interval_seconds = 0.2;
 };
 

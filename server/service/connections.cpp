@@ -95,7 +95,33 @@ bool iequals_prefix(const std::string& s, std::size_t at, const char* name) {
   return true;
 }
 
+// The names of the empty headers of the request this handler thread serves.
+thread_local std::vector<std::string> empty_headers;
+
+// Collects the header names of in[from, head_end) whose value is empty or blank.
+void collect_empty_headers(const std::string& in, std::size_t from, std::vector<std::string>& out) {
+  out.clear();
+  const std::size_t head_end = in.find("\r\n\r\n", from);
+  if (head_end == std::string::npos) return;
+  for (std::size_t at = in.find("\r\n", from); at != std::string::npos && at < head_end; at = in.find("\r\n", at + 2)) {
+    const std::size_t line = at + 2;
+    const std::size_t end = std::min(in.find("\r\n", line), head_end + 2);
+    const std::size_t colon = in.find(':', line);
+    if (colon == std::string::npos || colon >= end) continue;
+    if (in.find_first_not_of(" \t", colon + 1) < end) continue;  // has a value
+    std::string name = in.substr(line, colon - line);
+    for (auto& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    out.push_back(std::move(name));
+  }
+}
+
 }  // namespace
+
+bool request_had_empty_header(std::string_view lower_case_name) {
+  for (const auto& n : empty_headers)
+    if (n == lower_case_name) return true;
+  return false;
+}
 
 struct guarded_server::impl {
   struct connection {
@@ -369,6 +395,7 @@ struct guarded_server::impl {
       const bool close_after = c->peer_closed || c->served + 1 >= lim_.max_requests_per_connection || stopping_;
       bool closed_by_request = false;
       bool ok = false;
+      collect_empty_headers(c->in, c->offset, empty_headers);
       try {
         request_stream stream(*c, lim_);
         ok = owner_.handle_one(stream, close_after, closed_by_request);

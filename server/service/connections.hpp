@@ -33,6 +33,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace shearfoil::server {
 
@@ -83,6 +85,11 @@ class guarded_server : public httplib::Server {
   bool handle_one(httplib::Stream& stream, bool close_connection, bool& connection_closed);
   std::unique_ptr<impl> p_;
 };
+
+// The header names (lower case) of the request being handled on the calling
+// handler thread whose value was empty: cpp-httplib drops such headers, so
+// without this "Idempotency-Key:" would look like no key at all.
+bool request_had_empty_header(std::string_view lower_case_name);
 
 // Binds nothing: tells why binding host:port would fail right now ("address
 // already in use"), for the one-line start-up error; empty when it would not.

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <mutex>
 
 #include "service/browser_guard.hpp"
 #include "service/api_support.hpp"
@@ -146,11 +148,55 @@ void dispatch(const api_context& c, const Request& req, Response& res) {
   handler->handler(route_call{c, req, res, m.id});
 }
 
+std::string megabytes(std::int64_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  return buf;
+}
+
+// A warning at most once per `every` for one kind of failure, with the number
+// of failures since the last one (a full disk fails every request: one line a
+// second at most, not one per request).
+class rate_limited_warning {
+ public:
+  explicit rate_limited_warning(std::chrono::seconds every) : every_(every) {}
+  void log(const char* message, const nlohmann::json& fields) {
+    std::int64_t count = 0;
+    {
+      std::lock_guard lock(mutex_);
+      ++count_;
+      const auto now = steady::now();
+      if (logged_ != steady::time_point{} && now - logged_ < every_) return;
+      logged_ = now;
+      count = count_;
+      count_ = 0;
+    }
+    nlohmann::json f = fields;
+    f["failures"] = count;
+    log_event(spdlog::level::warn, message, f);
+  }
+
+ private:
+  std::chrono::seconds every_;
+  std::mutex mutex_;
+  steady::time_point logged_{};
+  std::int64_t count_ = 0;
+};
+
 // Answers every request; nothing escapes (store failures are 503 busy or 507
-// disk full, anything else 500, each with a log line).
+// disk full, anything else 500, each with a log line; busy and full ones
+// rate-limited to one line per 10 s with a count).
 void handle(const api_context& c, const Request& req, Response& res) {
+  static rate_limited_warning full_warning(std::chrono::seconds(10)), busy_warning(std::chrono::seconds(10));
   try {
     dispatch(c, req, res);
+  } catch (const windfield_quota_error& e) {
+    write_problem(res, {507, "windfield-quota-exceeded", "Wind-field quota exceeded",
+                        "storing this wind field (" + megabytes(e.adding()) + ") would bring the stored wind fields to " +
+                            megabytes(e.stored() + e.adding()) + ", over this server's quota of " +
+                            megabytes(e.quota()) + " (--windfield-quota-mb); delete fields no longer needed "
+                            "(DELETE /v1/windfields/{id}) or ask the operator for a larger quota",
+                        {{"stored_bytes", e.stored()}, {"adding_bytes", e.adding()}, {"quota_bytes", e.quota()}}});
   } catch (const store_error& e) {
     if (e.unavailable()) {
       res.set_header("Retry-After", "2");
@@ -166,7 +212,12 @@ void handle(const api_context& c, const Request& req, Response& res) {
     } else {
       write_problem(res, {500, "database-error", "Database error", e.what()});
     }
-    log_event(spdlog::level::err, "job store error", {{"path", req.path}, {"error", e.what()}});
+    if (e.disk_full())
+      full_warning.log("job store is full: writes fail with 507", {{"path", req.path}, {"error", e.what()}});
+    else if (e.busy())
+      busy_warning.log("job store busy: requests fail with 503", {{"path", req.path}, {"error", e.what()}});
+    else
+      log_event(spdlog::level::err, "job store error", {{"path", req.path}, {"error", e.what()}});
   } catch (const std::exception& e) {
     write_problem(res, {500, "internal-error", "Internal error", e.what()});
     log_event(spdlog::level::err, "handler exception", {{"path", req.path}, {"error", e.what()}});

@@ -32,6 +32,10 @@ std::int64_t job_store::now_ms() const {
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
 }
 
+std::string windfield_reference_pattern(std::int64_t id) {
+  return "%\"id\":\"wf_" + std::to_string(id) + "\"%";
+}
+
 bool is_postgres_location(std::string_view location) {
   return location.starts_with("postgresql://") || location.starts_with("postgres://");
 }

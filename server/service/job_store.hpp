@@ -23,6 +23,7 @@
 // that can fail any transaction before it starts or just before it commits.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -160,6 +161,27 @@ struct windfield_page {
   std::int64_t total = 0;             // fields stored in all
 };
 
+// DELETE /v1/windfields/{id}: gone, unknown, or still named by queued or
+// running jobs (`jobs` lists some of them, oldest first).
+struct windfield_remove_result {
+  enum kind { not_found, removed, in_use } outcome = not_found;
+  std::vector<std::int64_t> jobs;
+};
+
+// insert_windfield refused a document because the stored wind fields would
+// exceed store_options::windfield_quota_bytes (the API answers 507).
+class windfield_quota_error : public std::runtime_error {
+ public:
+  windfield_quota_error(std::int64_t stored, std::int64_t adding, std::int64_t quota)
+      : std::runtime_error("wind-field quota exceeded"), stored_(stored), adding_(adding), quota_(quota) {}
+  std::int64_t stored() const { return stored_; }  // bytes of the fields stored now
+  std::int64_t adding() const { return adding_; }  // bytes of the refused document
+  std::int64_t quota() const { return quota_; }
+
+ private:
+  std::int64_t stored_, adding_, quota_;
+};
+
 enum class cancel_outcome { not_found, canceled, requested, already_canceled, finished };
 enum class remove_outcome { not_found, removed, not_finished };
 
@@ -209,6 +231,9 @@ struct store_options {
   // step fail as if the database had returned it, on either engine.
   std::function<int(std::string_view operation)> fault = {};
   std::optional<std::int64_t> max_page_count = {};  // SQLite: PRAGMA max_page_count on every connection
+  // Largest total size of the stored wind-field documents (bytes of their
+  // JSON text); an insert beyond it throws windfield_quota_error. 0: none.
+  std::int64_t windfield_quota_bytes = 0;
 };
 
 // True when `location` names a PostgreSQL database (postgresql:// or postgres://).
@@ -282,6 +307,13 @@ class job_store {
   virtual windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json) = 0;
   virtual std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document) = 0;
   virtual windfield_page list_windfields(int limit, int offset) = 0;  // newest first
+  // Deletes a wind field no queued or running job names (its row, and on
+  // SQLite its pages: see job_store_sqlite.cpp), in one transaction. A job
+  // submitted while the field is deleted may still name it: that job fails
+  // when it runs ("no wind field with this id").
+  virtual windfield_remove_result remove_windfield(std::int64_t id) = 0;
+  // Total bytes of the stored wind-field documents (what the quota counts).
+  virtual std::int64_t windfield_bytes() = 0;
 
   // Process liveness: upserts this process's row with seen_ms = now; drops it
   // (clean exit); lists the processes seen within max_age_ms.
@@ -295,8 +327,14 @@ class job_store {
   // Stops delivering them; when it returns no callback runs or will run.
   virtual void unsubscribe() {}
 
-  // Performs a small write transaction; throws when the database is not writable.
-  virtual void probe_writable() = 0;
+  // Performs a small write transaction; throws when the database is not
+  // writable. With `room`, the transaction also stores and removes that many
+  // bytes, so that a database that cannot grow fails it (readyz asks for
+  // room after a write failed for lack of space).
+  virtual void probe_writable(std::size_t room = 0) = 0;
+  // When a write last failed because the database could not grow (store_error
+  // disk_full), in milliseconds since the epoch; 0 when never.
+  std::int64_t last_full_ms() const { return last_full_ms_.load(); }
   // Moves SQLite's WAL into the database file without blocking writers (a
   // no-op elsewhere).
   virtual void checkpoint() {}
@@ -312,8 +350,16 @@ class job_store {
 
  protected:
   explicit job_store(store_options options) : options_(std::move(options)) {}
+  // Engines call this when a write fails with disk_full.
+  void note_full() { last_full_ms_ = now_ms(); }
   store_options options_;
+  std::atomic<std::int64_t> last_full_ms_{0};
 };
+
+// The LIKE pattern that finds a stored wind field's id in a normalized case
+// document ({"type":"stored","id":"wf_7"} is dumped without spaces; a quote
+// inside a JSON string is escaped, so the pattern matches only a real member).
+std::string windfield_reference_pattern(std::int64_t id);
 
 // Opens (and creates or migrates) the database `options.path` names, with the
 // engine its form selects. Throws store_error; a schema newer than this

@@ -128,6 +128,8 @@ constexpr int schema_version = static_cast<int>(std::size(migrations));
 
 // pg_advisory_xact_lock key of the migration step ("shearfol" in ASCII).
 constexpr const char* migration_lock_key = "7522525235398846316";
+// pg_advisory_xact_lock key of a wind-field upload under a quota ("windquot").
+constexpr const char* windfield_quota_lock_key = "8604529940747349876";
 
 #define JOB_COLUMNS                                                                     \
   "id, status, priority, attempts, created_ms, updated_ms, started_ms, finished_ms, "   \
@@ -266,12 +268,14 @@ class postgres_job_store final : public job_store {
   windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json) override;
   std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document) override;
   windfield_page list_windfields(int limit, int offset) override;
+  windfield_remove_result remove_windfield(std::int64_t id) override;
+  std::int64_t windfield_bytes() override;
   void heartbeat(const process_heartbeat& self) override;
   void remove_heartbeat(const std::string& id) override;
   std::vector<process_heartbeat> processes(std::int64_t max_age_ms) override;
   void subscribe(store_events events) override;
   void unsubscribe() override;
-  void probe_writable() override;
+  void probe_writable(std::size_t room) override;
   const char* engine() const override { return "postgresql"; }
   bool shared() const override { return true; }
 
@@ -408,7 +412,12 @@ void postgres_job_store::inject(std::string_view operation) {
 
 template <class F>
 auto postgres_job_store::transaction(std::string_view operation, F&& body) {
-  inject(operation);
+  try {
+    inject(operation);
+  } catch (const store_error& e) {
+    if (e.disk_full()) note_full();
+    throw;
+  }
   auto c = borrow();
   try {
     c->exec("BEGIN");
@@ -419,6 +428,7 @@ auto postgres_job_store::transaction(std::string_view operation, F&& body) {
   } catch (const store_error& e) {
     if (c->ok()) PQclear(PQexec(c->raw(), "ROLLBACK"));
     if (e.unavailable()) connection_lost();
+    if (e.disk_full()) note_full();
     throw;
   } catch (...) {
     if (c->ok()) PQclear(PQexec(c->raw(), "ROLLBACK"));
@@ -427,13 +437,19 @@ auto postgres_job_store::transaction(std::string_view operation, F&& body) {
 }
 
 pg::result postgres_job_store::single(std::string_view operation, const char* sql, const pg::params& p) {
-  inject(operation);
-  inject(std::string("commit:") + std::string(operation));
+  try {
+    inject(operation);
+    inject(std::string("commit:") + std::string(operation));
+  } catch (const store_error& e) {
+    if (e.disk_full()) note_full();
+    throw;
+  }
   auto c = borrow();
   try {
     return c->run(sql, p);
   } catch (const store_error& e) {
     if (e.unavailable()) connection_lost();
+    if (e.disk_full()) note_full();
     throw;
   }
 }
@@ -755,8 +771,9 @@ std::map<job_status, std::int64_t> postgres_job_store::counts() {
 
 windfield_meta postgres_job_store::insert_windfield(const windfield_meta& meta, const std::string& document_json) {
   const auto now = now_ms();
-  auto r = single("windfield_insert",
-                  "INSERT INTO windfields (created_ms, name, length_unit, speed_unit, nx, nz, x0, z0, dx, dz, "
+  const auto size = static_cast<std::int64_t>(document_json.size());
+  auto insert = [&](pg::connection& c) {
+    return c.run("INSERT INTO windfields (created_ms, name, length_unit, speed_unit, nx, nz, x0, z0, dx, dz, "
                   "document_json) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11) RETURNING id",
                   pg::params()
                       .add(now)
@@ -770,6 +787,19 @@ windfield_meta postgres_job_store::insert_windfield(const windfield_meta& meta, 
                       .add(meta.dx)
                       .add(meta.dz)
                       .add(document_json));
+  };
+  // With a quota, the check and the insert are one transaction, serialised
+  // with the other uploads of every process by an advisory lock.
+  auto r = options_.windfield_quota_bytes <= 0
+               ? transaction("windfield_insert", insert)
+               : transaction("windfield_insert", [&](pg::connection& c) {
+                   c.run("SELECT pg_advisory_xact_lock($1::bigint)", pg::params().add(windfield_quota_lock_key));
+                   auto q = c.run("SELECT coalesce(sum(octet_length(document_json)), 0)::bigint FROM windfields");
+                   const std::int64_t stored = q.i64(0, 0);
+                   if (stored + size > options_.windfield_quota_bytes)
+                     throw windfield_quota_error(stored, size, options_.windfield_quota_bytes);
+                   return insert(c);
+                 });
   windfield_meta stored = meta;
   stored.id = r.i64(0, 0);
   stored.created_ms = now;
@@ -826,11 +856,49 @@ std::vector<process_heartbeat> postgres_job_store::processes(std::int64_t max_ag
   return out;
 }
 
-void postgres_job_store::probe_writable() {
-  single("probe",
-         "INSERT INTO meta (key, value) VALUES ('ready_probe', $1) "
-         "ON CONFLICT (key) DO UPDATE SET value = excluded.value",
-         pg::params().add(std::to_string(now_ms())));
+windfield_remove_result postgres_job_store::remove_windfield(std::int64_t id) {
+  return transaction("windfield_remove", [&](pg::connection& c) {
+    windfield_remove_result out;
+    auto q = c.run("SELECT 1 FROM windfields WHERE id = $1 FOR UPDATE", pg::params().add(id));
+    if (q.rows() == 0) return out;
+    auto u = c.run("SELECT id FROM jobs WHERE status IN ('queued', 'running') AND case_json LIKE $1 ORDER BY id LIMIT 10",
+                   pg::params().add(windfield_reference_pattern(id)));
+    for (int i = 0; i < u.rows(); ++i) out.jobs.push_back(u.i64(i, 0));
+    if (!out.jobs.empty()) {
+      out.outcome = windfield_remove_result::in_use;
+      return out;
+    }
+    // The row and its TOAST chunks; VACUUM (autovacuum) makes their space reusable.
+    c.run("DELETE FROM windfields WHERE id = $1", pg::params().add(id));
+    out.outcome = windfield_remove_result::removed;
+    return out;
+  });
+}
+
+std::int64_t postgres_job_store::windfield_bytes() {
+  auto r = single("read", "SELECT coalesce(sum(octet_length(document_json)), 0)::bigint FROM windfields", {});
+  return r.i64(0, 0);
+}
+
+void postgres_job_store::probe_writable(std::size_t room) {
+  if (room == 0) {
+    single("probe",
+           "INSERT INTO meta (key, value) VALUES ('ready_probe', $1) "
+           "ON CONFLICT (key) DO UPDATE SET value = excluded.value",
+           pg::params().add(std::to_string(now_ms())));
+    return;
+  }
+  transaction("probe", [&](pg::connection& c) {
+    c.run("INSERT INTO meta (key, value) VALUES ('ready_probe', $1) "
+          "ON CONFLICT (key) DO UPDATE SET value = excluded.value",
+          pg::params().add(std::to_string(now_ms())));
+    // md5 text does not compress: `room` bytes really written (WAL and heap).
+    c.run("INSERT INTO meta (key, value) SELECT 'ready_probe_room', string_agg(md5(g::text), '') "
+          "FROM generate_series(1, $1::int) g ON CONFLICT (key) DO UPDATE SET value = excluded.value",
+          pg::params().add(static_cast<int>(room / 32 + 1)));
+    c.run("DELETE FROM meta WHERE key = 'ready_probe_room'");
+    return 0;
+  });
 }
 
 // ------------------------------------------------------------------ notifications

@@ -90,6 +90,7 @@ CREATE TABLE IF NOT EXISTS windfields (
   nx            INTEGER NOT NULL,
   nz            INTEGER NOT NULL,
   x0 REAL NOT NULL, z0 REAL NOT NULL, dx REAL NOT NULL, dz REAL NOT NULL,
+  bytes         INTEGER,
   document_json TEXT    NOT NULL
 );
 )sql";
@@ -101,6 +102,14 @@ const std::pair<const char*, const char*> added_job_columns[] = {
     {"failed_rows", "INTEGER"}, {"progress_done", "INTEGER"}, {"progress_total", "INTEGER"},
     {"progress_unit", "TEXT"},
 };
+
+// Columns of `windfields` added after its version-2 layout: `bytes`, the size
+// of document_json (what the quota counts; NULL in rows stored before it).
+const std::pair<const char*, const char*> added_windfield_columns[] = {{"bytes", "INTEGER"}};
+
+// The stored bytes of the wind fields, rows of older programs included.
+const char* const windfield_bytes_sql =
+    "SELECT coalesce(sum(coalesce(bytes, length(CAST(document_json AS BLOB)))), 0) FROM windfields";
 
 #define WINDFIELD_COLUMNS "id, created_ms, name, length_unit, speed_unit, nx, nz, x0, z0, dx, dz"
 
@@ -300,10 +309,12 @@ class sqlite_job_store final : public job_store {
   windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json) override;
   std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document) override;
   windfield_page list_windfields(int limit, int offset) override;
+  windfield_remove_result remove_windfield(std::int64_t id) override;
+  std::int64_t windfield_bytes() override;
   void heartbeat(const process_heartbeat& self) override;
   void remove_heartbeat(const std::string& id) override;
   std::vector<process_heartbeat> processes(std::int64_t max_age_ms) override;
-  void probe_writable() override;
+  void probe_writable(std::size_t room) override;
   void checkpoint() override;
   const char* engine() const override { return "sqlite"; }
   bool shared() const override { return false; }
@@ -318,7 +329,7 @@ class sqlite_job_store final : public job_store {
 
   std::mutex pool_mutex_;
   std::vector<std::unique_ptr<connection>> idle_;
-  std::mutex write_mutex_;
+  std::timed_mutex write_mutex_;
   // One process per file: its own heartbeat is the only one, kept here.
   std::mutex heartbeat_mutex_;
   std::optional<process_heartbeat> self_;
@@ -406,6 +417,10 @@ sqlite_job_store::lease sqlite_job_store::borrow() {
 
 // Runs body(connection&) inside BEGIN IMMEDIATE ... COMMIT, serialised with the
 // other writers of this process; rolls back and rethrows on any exception.
+// The wait for the write lock (this process's writers, then another
+// process's, through SQLite's busy handler) is bounded by busy_timeout_ms in
+// all: past it the write fails with SQLITE_BUSY (the API: 503 + Retry-After)
+// instead of queueing behind the writers before it, each with a timeout of its own.
 template <class F>
 auto sqlite_job_store::write(std::string_view operation, F&& body) {
   auto inject = [&](std::string_view op) {
@@ -414,14 +429,33 @@ auto sqlite_job_store::write(std::string_view operation, F&& body) {
       throw store_error(rc & 0xff, std::string(op) + ": injected " + sqlite3_errstr(rc));
   };
   auto c = borrow();
-  std::lock_guard lock(write_mutex_);
-  inject(operation);
-  c->prepare("BEGIN IMMEDIATE").run();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(options_.busy_timeout_ms);
+  std::unique_lock lock(write_mutex_, std::defer_lock);
+  if (!lock.try_lock_until(deadline))
+    throw store_error(SQLITE_BUSY, std::string(operation) + ": the write lock was not free within " +
+                                       std::to_string(options_.busy_timeout_ms) + " ms (this process's writers)");
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  sqlite3_busy_timeout(c->db, static_cast<int>(std::max<long long>(1, left.count())));
+  try {
+    inject(operation);
+    c->prepare("BEGIN IMMEDIATE").run();
+  } catch (const store_error& e) {
+    if (e.busy())
+      throw store_error(SQLITE_BUSY, std::string(operation) + ": the write lock was not free within " +
+                                         std::to_string(options_.busy_timeout_ms) +
+                                         " ms (another process is writing to the database file)");
+    if (e.disk_full()) note_full();
+    throw;
+  }
   try {
     auto value = body(*c);
     inject(std::string("commit:") + std::string(operation));
     c->prepare("COMMIT").run();
     return value;
+  } catch (const store_error& e) {
+    if (!sqlite3_get_autocommit(c->db)) sqlite3_exec(c->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    if (e.disk_full()) note_full();
+    throw;
   } catch (...) {
     if (!sqlite3_get_autocommit(c->db)) sqlite3_exec(c->db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
@@ -430,6 +464,11 @@ auto sqlite_job_store::write(std::string_view operation, F&& body) {
 
 sqlite_job_store::sqlite_job_store(store_options options) : job_store(std::move(options)) {
   auto c = borrow();
+  // A new file frees the pages of deleted rows (a deleted wind field's
+  // megabytes) with PRAGMA incremental_vacuum; the mode can only be chosen
+  // before the first table exists, so older files keep reusing their free
+  // pages instead of giving them back (VACUUM, offline, converts one).
+  c->exec("PRAGMA auto_vacuum=INCREMENTAL");
   // journal_mode is persistent in the file; setting it needs no transaction.
   c->exec("PRAGMA journal_mode=WAL");
   std::lock_guard lock(write_mutex_);
@@ -451,6 +490,14 @@ sqlite_job_store::sqlite_job_store(store_options options) : job_store(std::move(
     for (auto [column, type] : added_job_columns)
       if (std::find(have.begin(), have.end(), column) == have.end())
         c->exec((std::string("ALTER TABLE jobs ADD COLUMN ") + column + " " + type).c_str());
+    have.clear();
+    {
+      auto cols = c->prepare("SELECT name FROM pragma_table_info('windfields')");
+      while (cols.step()) have.push_back(cols.text(0));
+    }
+    for (auto [column, type] : added_windfield_columns)
+      if (std::find(have.begin(), have.end(), column) == have.end())
+        c->exec((std::string("ALTER TABLE windfields ADD COLUMN ") + column + " " + type).c_str());
     c->exec(("PRAGMA user_version=" + std::to_string(schema_version)).c_str());
     c->exec("COMMIT");
   } catch (...) {
@@ -818,13 +865,20 @@ std::map<job_status, std::int64_t> sqlite_job_store::counts() {
 
 windfield_meta sqlite_job_store::insert_windfield(const windfield_meta& meta, const std::string& document_json) {
   const auto now = now_ms();
+  const auto size = static_cast<std::int64_t>(document_json.size());
   return write("windfield_insert", [&](connection& c) {
+    if (options_.windfield_quota_bytes > 0) {
+      auto q = c.prepare(windfield_bytes_sql);
+      const std::int64_t stored = q.step() ? q.i64(0) : 0;
+      if (stored + size > options_.windfield_quota_bytes)
+        throw windfield_quota_error(stored, size, options_.windfield_quota_bytes);
+    }
     auto s = c.prepare(
         "INSERT INTO windfields (created_ms, name, length_unit, speed_unit, nx, nz, x0, z0, dx, dz, "
-        "document_json) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+        "document_json, bytes) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
     s.bind(1, now).bind(2, meta.name).bind(3, meta.length_unit).bind(4, meta.speed_unit);
     s.bind(5, meta.nx).bind(6, meta.nz).bind(7, meta.x0).bind(8, meta.z0).bind(9, meta.dx).bind(10, meta.dz);
-    s.bind(11, document_json);
+    s.bind(11, document_json).bind(12, size);
     s.run();
     windfield_meta stored = meta;
     stored.id = sqlite3_last_insert_rowid(c.db);
@@ -856,12 +910,57 @@ windfield_page sqlite_job_store::list_windfields(int limit, int offset) {
   return page;
 }
 
-void sqlite_job_store::probe_writable() {
+windfield_remove_result sqlite_job_store::remove_windfield(std::int64_t id) {
+  return write("windfield_remove", [&](connection& c) {
+    windfield_remove_result out;
+    {
+      auto q = c.prepare("SELECT 1 FROM windfields WHERE id = ?1");
+      q.bind(1, id);
+      if (!q.step()) return out;
+    }
+    {
+      auto u = c.prepare(
+          "SELECT id FROM jobs WHERE status IN ('queued', 'running') AND case_json LIKE ?1 ORDER BY id LIMIT 10");
+      u.bind(1, windfield_reference_pattern(id));
+      while (u.step()) out.jobs.push_back(u.i64(0));
+    }
+    if (!out.jobs.empty()) {
+      out.outcome = windfield_remove_result::in_use;
+      return out;
+    }
+    auto d = c.prepare("DELETE FROM windfields WHERE id = ?1");
+    d.bind(1, id);
+    d.run();
+    // Give the freed pages back to the file system (auto_vacuum=INCREMENTAL
+    // files; a no-op in older ones). In WAL mode the file shrinks at the next
+    // checkpoint.
+    c.prepare("PRAGMA incremental_vacuum").run();
+    out.outcome = windfield_remove_result::removed;
+    return out;
+  });
+}
+
+std::int64_t sqlite_job_store::windfield_bytes() {
+  auto c = borrow();
+  auto q = c->prepare(windfield_bytes_sql);
+  return q.step() ? q.i64(0) : 0;
+}
+
+void sqlite_job_store::probe_writable(std::size_t room) {
   const auto now = now_ms();
   write("probe", [&](connection& c) {
     auto s = c.prepare("INSERT OR REPLACE INTO meta (key, value) VALUES ('ready_probe', ?1)");
     s.bind(1, now);
     s.run();
+    if (room > 0) {
+      // New pages for `room` bytes: SQLITE_FULL when the file cannot grow
+      // (max_page_count, or no space left when the WAL is written).
+      auto r = c.prepare("INSERT OR REPLACE INTO meta (key, value) VALUES ('ready_probe_room', ?1)");
+      const std::string filler(room, ' ');
+      r.bind(1, filler);
+      r.run();
+      c.prepare("DELETE FROM meta WHERE key = 'ready_probe_room'").run();
+    }
     return 0;
   });
 }

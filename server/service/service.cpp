@@ -127,6 +127,8 @@ int service_app::start() {
   so.busy_timeout_ms = config_.busy_timeout_ms;
   so.auto_checkpoint = false;  // the workers' supervisor checkpoints, off the commit path
   so.pool_size = config_.db_pool;
+  so.max_page_count = config_.max_db_pages;
+  so.windfield_quota_bytes = static_cast<std::int64_t>(config_.windfield_quota_mb * 1e6);
   store_ = open_job_store(so);
   if (int n = store_->recover_abandoned(config_.max_attempts); n > 0)
     log_event(spdlog::level::warn, "requeued jobs left running by a previous process",

@@ -2,6 +2,8 @@
 #include "service/stored_wind_fields.hpp"
 
 #include <charconv>
+#include <map>
+#include <mutex>
 
 #include "service/logging.hpp"
 
@@ -79,7 +81,46 @@ std::string windfield_document_text(const windfield_record& r) {
   const auto rest = doc.find_first_not_of(" \t\r\n", open + 1);
   head.pop_back();  // drop the closing brace
   if (rest == std::string::npos || doc[rest] == '}') return head + "}";
-  return head + "," + doc.substr(open + 1);
+  // One allocation of the final size (the document may be ~10 MB).
+  std::string out;
+  out.reserve(head.size() + 1 + doc.size() - open - 1);
+  out += head;
+  out += ',';
+  out.append(doc, open + 1, std::string::npos);
+  return out;
+}
+
+std::shared_ptr<const std::string> shared_windfield_document(job_store& store, std::int64_t id) {
+  if (!store.get_windfield(id, false)) return nullptr;
+  struct slot {
+    std::mutex loading;  // held while the first request reads the document
+    std::weak_ptr<const std::string> body;
+  };
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, std::int64_t>, std::shared_ptr<slot>> slots;
+  // `body` of every slot is read and written under `mutex` only.
+  std::shared_ptr<slot> s;
+  {
+    std::lock_guard lock(mutex);
+    for (auto it = slots.begin(); it != slots.end();)  // forget the fields nobody is reading
+      it = it->second.use_count() == 1 && it->second->body.expired() ? slots.erase(it) : std::next(it);
+    auto& entry = slots[{store.path(), id}];
+    if (!entry) entry = std::make_shared<slot>();
+    if (auto body = entry->body.lock()) return body;
+    s = entry;
+  }
+  std::lock_guard loading(s->loading);
+  {
+    std::lock_guard lock(mutex);
+    if (auto body = s->body.lock()) return body;
+  }
+  auto record = store.get_windfield(id, true);
+  if (!record) return nullptr;
+  auto body = std::make_shared<const std::string>(windfield_document_text(*record));
+  record.reset();
+  std::lock_guard lock(mutex);
+  s->body = body;
+  return body;
 }
 
 contract::windfield_resolver store_resolver(job_store& store, std::size_t* bytes) {

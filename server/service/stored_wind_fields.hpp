@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -34,6 +35,13 @@ nlohmann::json windfield_meta_json(const windfield_meta& meta);
 // created_at and links added, spliced as text (a 250000-node document is
 // about 10 MB, which is not worth parsing to add three members).
 std::string windfield_document_text(const windfield_record& record);
+
+// The body of GET /v1/windfields/{id} (windfield_document_text) as one copy
+// shared by all requests streaming it at the same time: the first reads it
+// from the store, the others take the same string until the last response
+// has been written (then it is freed). nullptr when there is no such field
+// (asked of the store on every call, so a deleted field is 404 at once).
+std::shared_ptr<const std::string> shared_windfield_document(job_store& store, std::int64_t id);
 
 // A resolver reading the store: the stored document of an id, parsed, or
 // nullopt for an unknown or malformed id. `bytes`, when given, accumulates the

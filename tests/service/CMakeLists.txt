@@ -72,3 +72,13 @@ foreach(t hostile_connections_test hostile_jobs_test hostile_requests_test)
   target_compile_definitions(service_${t} PRIVATE ${_service_test_defs})
   add_dependencies(service_${t} shearfoil)
 endforeach()
+# Storage under hostile use (wind-field delete and quota, large reads, a full
+# or locked database, keys and cursors); the engine-independent ones on
+# PostgreSQL too.
+shearfoil_add_test(service_hostile_storage_test SOURCES hostile_storage_test.cpp LIBS shearfoil_service)
+target_compile_definitions(service_hostile_storage_test PRIVATE ${_service_test_defs})
+add_dependencies(service_hostile_storage_test shearfoil)
+gtest_discover_tests(service_hostile_storage_test TEST_PREFIX "pg." DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED pg_cluster
+             ENVIRONMENT "SHEARFOIL_TEST_ENGINE=postgresql"
+             ENVIRONMENT_MODIFICATION "SHEARFOIL_TEST_PG_URI_FILE=set:${_pg_state}/uri")
