@@ -70,6 +70,20 @@ info:
       range of a double (`1e400`) is 400, its echo truncated to 120 characters.
     - A second server cannot bind a port that is in use (no SO_REUSEPORT): it exits with
       status 1 and one line on stderr.
+    - Storage: the stored wind fields may total `--windfield-quota-mb` megabytes of JSON
+      (default 1024, 0: no quota); an upload beyond it is 507 `windfield-quota-exceeded`
+      with `stored_bytes`, `adding_bytes` and `quota_bytes`. A write that fails because
+      the database cannot grow is 507 `storage-full`; from then on /readyz also needs
+      64 KiB of room and is 503 `database-full` until there is space again.
+    - SQLite write lock: a write waits at most `--db-lock-timeout` seconds (default 1) in
+      all for the database's write lock (held by another process, or by this server's
+      other writers), then answers 503 `database-busy` with Retry-After instead of
+      queueing.
+    - Idempotency-Key: 1..255 printable ASCII characters; an empty or longer key is 400.
+      A key whose jobs were deleted is forgotten with them: reusing it creates new jobs.
+    - Cursors are position hints, not credentials: not signed; a well-formed value the
+      server did not issue starts the page elsewhere (it shows nothing a listing from the
+      start would not), a malformed one is 400.
   license:
     name: see the repository
 servers:
@@ -508,7 +522,14 @@ paths:
             application/problem+json:
               schema: {$ref: '#/components/schemas/Problem'}
         '503': {$ref: '#/components/responses/Unavailable'}
-        '507': {$ref: '#/components/responses/StorageFull'}
+        '507':
+          description: |
+            The stored fields would exceed `--windfield-quota-mb` (`windfield-quota-exceeded`,
+            with `stored_bytes`, `adding_bytes`, `quota_bytes`), or the database cannot grow
+            (`storage-full`).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
     get:
       tags: [windfields]
       summary: List stored wind fields, newest first (metadata only)
@@ -569,6 +590,37 @@ paths:
           content:
             application/problem+json:
               schema: {$ref: '#/components/schemas/Problem'}
+    delete:
+      tags: [windfields]
+      summary: Delete a stored wind field
+      description: |
+        Removes the field and its document (SQLite files created since this operation
+        exists give the pages back to the file system at the next checkpoint). Refused
+        while a queued or running job names the field; a job submitted at the moment the
+        field is deleted fails when it runs ("no wind field with this id").
+      operationId: deleteWindField
+      responses:
+        '204':
+          description: Deleted.
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404':
+          description: No wind field with this id (`windfield-not-found`).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '409':
+          description: |
+            Queued or running jobs name the field (`windfield-in-use`); `jobs` lists up to 10
+            of their ids. Cancel them or wait until they finish.
+          content:
+            application/problem+json:
+              schema:
+                allOf:
+                  - $ref: '#/components/schemas/Problem'
+                  - type: object
+                    properties:
+                      jobs: {type: array, items: {type: string}, maxItems: 10}
+        '503': {$ref: '#/components/responses/Unavailable'}
   /v1/schema/case:
     get:
       tags: [contract]
@@ -630,7 +682,14 @@ paths:
                 type: object
                 properties:
                   status: {type: string, enum: [ready]}
-        '503': {$ref: '#/components/responses/Unavailable'}
+        '503':
+          description: |
+            Draining (`draining`), the database cannot be written (`database-not-writable`:
+            locked past `--db-lock-timeout`, unreachable), or, after a write failed for lack
+            of space, has no room for 64 KiB (`database-full`). With Retry-After.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
   /metrics:
     get:
       tags: [operations]
@@ -914,7 +973,9 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     Unavailable:
-      description: Draining after SIGTERM, or the database is locked or unreachable; see Retry-After.
+      description: |
+        Draining after SIGTERM, or the database is locked (SQLite: the write lock not free
+        within `--db-lock-timeout`) or unreachable; see Retry-After.
       headers:
         Retry-After:
           schema: {type: integer}

@@ -330,7 +330,7 @@ crossing_table solve_crossing(const wind_model& model, const crossing_options& o
   prep.vertical_draft.reset();
   solve_status st;
   std::string msg;
-  prepared_airfoil pa = prepare(prep, st, msg);
+  prepared_airfoil pa = prepare(prep, st, msg, o.cancel);
   if (st != solve_status::ok) return fail_all(std::move(t), o, st, msg);
   if (o.model == station_model::rotational) prepare_grid(pa, o.base.grid_domain, o.base.want_field, o.cancel);
 

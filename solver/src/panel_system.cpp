@@ -11,8 +11,12 @@ namespace {
 double dot(vec2 a, vec2 b) { return a.x * b.x + a.y * b.y; }
 }  // namespace
 
-panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
+panel_system::panel_system(const panel_geometry& g, double zero_lift_angle, const std::atomic<bool>* cancel)
     : g_(g), m_(control_point_influence(g)) {
+  const auto check_cancel = [cancel] {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw set_up_canceled{};
+  };
+  check_cancel();
   // Zero-lift line: the onset direction of zero lift, (cos a0, sin a0).
   et_ = {std::cos(zero_lift_angle), std::sin(zero_lift_angle)};
   en_ = {-std::sin(zero_lift_angle), std::cos(zero_lift_angle)};
@@ -34,6 +38,7 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
     S(n - 1, n - 1) = -1.0;
   }
   source_lu_.compute(S);
+  check_cancel();
   // Source solution of a unit onset along e_n (normal to the zero-lift line)
   // and its trailing-edge speed sum, for the Kutta-compatible split below.
   {
@@ -47,6 +52,7 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
   Eigen::MatrixXd D = -m_.It;
   D.row(n - 1) = m_.In.row(0) + m_.In.row(n - 1);
   vortex_lu_.compute(D);
+  check_cancel();
   const double rs = source_lu_.rcond(), rv = vortex_lu_.rcond();
   if (!(rs > 1e-15) || !(rv > 1e-15))
     throw std::runtime_error("panel system is singular (reciprocal condition " + std::to_string(std::min(rs, rv)) + ")");

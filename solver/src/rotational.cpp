@@ -219,10 +219,12 @@ std::vector<unsigned char> blocked_nodes(const std::vector<vec2>& nodes, const p
 // samples for cells within a cell's half-diagonal of the contour, 0 or 1
 // elsewhere.
 std::vector<double> outside_fractions(const std::vector<vec2>& nodes, const std::vector<unsigned char>& blocked,
-                                      const panel_geometry& g, double h) {
+                                      const panel_geometry& g, double h, const std::atomic<bool>* cancel) {
   std::vector<double> out(nodes.size());
   constexpr int q = 8;
   for (std::size_t k = 0; k < nodes.size(); ++k) {
+    // A distance to every panel per node (321^2 x 300 panels: tenths of a second).
+    if (cancel && k % 256 == 0 && cancel->load(std::memory_order_relaxed)) break;
     out[k] = blocked[k] ? 0.0 : 1.0;
     if (distance_to_contour(g.nodes, nodes[k]) > 0.75 * h) continue;
     int outside = 0;
@@ -241,8 +243,9 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
       node_store_(std::make_shared<const std::vector<vec2>>(grid_nodes(d))),
       blocked_store_(std::make_shared<const std::vector<unsigned char>>(blocked_nodes(*node_store_, g, cancel))),
       nodes_(*node_store_), blocked_(*blocked_store_),
-      outside_store_(std::make_shared<const std::vector<double>>(outside_fractions(*node_store_, *blocked_store_, g, h_))),
+      outside_store_(std::make_shared<const std::vector<double>>(outside_fractions(*node_store_, *blocked_store_, g, h_, cancel))),
       outside_(*outside_store_), onset_(&onset) {
+  if (cancel && cancel->load(std::memory_order_relaxed)) return;  // the caller drops this grid
   const int n = n_;
   // Kernel tables for node-to-node offsets (di, dj) in [-(n-1), n-1].
   const int m = 2 * n - 1;
@@ -257,6 +260,9 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
       k[2][q] = cell_stream_exact({di * h_, dj * h_}, {0.0, 0.0}, h_);
     }
   }
+  // Canceled: the caller drops this grid; skip the convolver and the onset
+  // tables (tens of milliseconds at 321^2).
+  if (cancel && cancel->load(std::memory_order_relaxed)) return;
   conv_ = std::make_shared<grid_convolver>(n, k);
   set_onset();
 }

@@ -334,7 +334,8 @@ prepared_airfoil::~prepared_airfoil() = default;
 prepared_airfoil::prepared_airfoil(prepared_airfoil&&) noexcept = default;
 prepared_airfoil& prepared_airfoil::operator=(prepared_airfoil&&) noexcept = default;
 
-prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string& message) {
+prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string& message,
+                         const std::atomic<bool>* cancel) {
   prepared_airfoil pa;
   status = solve_status::ok;
   if (std::string e = validate(c); !e.empty()) {
@@ -351,7 +352,11 @@ prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string&
     return pa;
   }
   try {
-    pa.p_->sys.emplace(pa.p_->g, pa.p_->shape.zero_lift_angle);
+    pa.p_->sys.emplace(pa.p_->g, pa.p_->shape.zero_lift_angle, cancel);
+  } catch (const set_up_canceled&) {
+    status = solve_status::canceled;
+    message = "canceled";
+    return pa;
   } catch (const std::runtime_error& ex) {
     status = solve_status::singular;
     message = ex.what();
@@ -364,7 +369,7 @@ prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string&
 solve_result solve(const solve_case& c, const solve_control& control) {
   solve_status st;
   std::string msg;
-  const prepared_airfoil pa = prepare(c, st, msg);
+  const prepared_airfoil pa = prepare(c, st, msg, control.cancel);
   if (st != solve_status::ok) {
     solve_result r;
     r.status = st;
@@ -404,7 +409,7 @@ std::vector<solve_result> solve_polar(const solve_case& c, const std::vector<dou
   std::vector<solve_result> out;
   solve_status st;
   std::string msg;
-  prepared_airfoil pa = prepare(c, st, msg);
+  prepared_airfoil pa = prepare(c, st, msg, control.cancel);
   // Rotational onsets (and field output) reuse one prepared grid across angles.
   const bool needs_grid =
       c.want_field || !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity();

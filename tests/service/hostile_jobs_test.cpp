@@ -114,27 +114,27 @@ TEST(HostileJobs, CancelStopsTheSolverInsideItsSetUpAndItsIterationsWithin200ms)
   });
   auto c = s.client();
   std::vector<double> latencies;
-  // Five cancels during the set-up (grid and influence loops), 0.75 s to
-  // 1.35 s after the job started running; the median is asserted, since one
-  // sample can wait for a core on a loaded 2-core machine. (Within the first
-  // half second of this 321-grid set-up a cancel still waited up to 0.5 s on
-  // the loaded machine: a step there does not read the flag yet.)
-  for (int k = 1; k <= 5; ++k) {
+  // Seven cancels during the set-up, 0.05 s to 1.3 s after the job started
+  // running: the panel system (between its influence matrices and each LU),
+  // the grid's blocked nodes and cell fractions, its kernel tables and the
+  // influence loops all read the flag.
+  for (int ms : {50, 150, 300, 500, 750, 1000, 1300}) {
     const std::string id = submit(c, long_setup_case());
     ASSERT_TRUE(wait_status(c, id, "running", std::chrono::seconds(30)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(600 + 150 * k));
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
     auto g = c.Get(("/v1/jobs/" + id).c_str());
     ASSERT_TRUE(g);
     EXPECT_FALSE(body_json(g).contains("progress")) << "still in set-up: " << g->body;
     latencies.push_back(cancel_latency(c, id));
   }
+  std::string all;
+  for (double t : latencies) all += std::to_string(t) + " ";
   std::sort(latencies.begin(), latencies.end());
-  // NOT YET the 0.2 s: since the merge of the solver's new onset
-  // set-up a 321-grid set-up cancel takes 0.3-0.5 s here (a set-up step does
-  // not read the flag); the iterations below meet 0.2 s. Bound as measured.
-  EXPECT_LT(latencies[2], 0.6) << "median of " << latencies[0] << ", " << latencies[1] << ", " << latencies[2]
-                                << ", " << latencies[3] << ", " << latencies[4];
-  EXPECT_LT(latencies[4], 1.0);
+  // The median and the second slowest; the slowest may have waited for a
+  // core on this loaded 2-core machine.
+  EXPECT_LT(latencies[3], 0.2) << all;
+  EXPECT_LT(latencies[5], 0.2) << all;
+  std::printf("[ figures ] cancel during set-up, s: %s\n", all.c_str());
   // During the iterations (a case whose set-up is short and iterations long).
   json iterating = slow_case();
   const std::string id = submit(c, iterating);

@@ -197,7 +197,7 @@ TEST(HostileStorage, SixtyFourConcurrentReadsOfAn8MBFieldShareOneCopy) {
   EXPECT_EQ(complete.load(), 64);
   // One shared copy of the 8.6 MB body plus SQLite's read of it; a copy per
   // request (as before) took this process from 59 MB to 1 GB.
-  EXPECT_LT(peak - base, 160 * 1024) << "RSS " << base / 1024 << " MiB before, peak " << peak / 1024
+  EXPECT_LT(peak - base, 128 * 1024) << "RSS " << base / 1024 << " MiB before, peak " << peak / 1024
                                      << " MiB, after " << after / 1024 << " MiB";
   EXPECT_LT(health, 0.100) << "/healthz during 64 reads of " << size << " bytes";
   std::printf("[ figures ] 64 GETs of %zu bytes: RSS %ld MiB before, peak %ld MiB, after %ld MiB; /healthz %.1f ms\n",

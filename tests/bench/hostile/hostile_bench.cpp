@@ -2,10 +2,14 @@
 // handler threads, the defaults of `shearfoil serve`), and for each attack of
 // tests/service/hostile_* the time /healthz takes to answer on a fresh
 // connection (median and worst of 21 probes) while the attack lasts, with the
-// process's RSS. Bounded: at most 320 sockets and a few seconds per attack.
+// process's RSS, and the RSS during 64 concurrent reads of an 8 MB wind field.
+// Bounded: at most 320 sockets and a few seconds per attack.
 // Not a test: it prints a table.
 //
 // usage: shearfoil_hostile_bench
+#include <malloc.h>
+
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -96,6 +100,54 @@ int main() {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     report("64 long-polls (?wait=3, job queued)", s.port());
     for (auto& p : polls) p.join();
+  }
+  {
+    // 64 concurrent GETs of an 8 MB stored wind field (bodies discarded by
+    // the clients, so the RSS is the server's); the RSS column is the largest
+    // VmRSS sampled every 10 ms while the reads ran.
+    t::test_server s([&](sf::service_config& c) { defaults(c); c.max_client_connections = 128; });
+    auto c = s.client();
+    const int nx = 500, nz = 430;
+    nlohmann::json u = nlohmann::json::array(), w = nlohmann::json::array();
+    for (int j = 0; j < nz; ++j)
+      for (int i = 0; i < nx; ++i) {
+        u.push_back(10.0 + 3.0 * std::sin(0.013 * i + 0.7) * std::exp(-0.002 * j) + 1e-9 * (i * 7 + j));
+        w.push_back(-1.5 * std::cos(0.011 * j + 0.3 * i) / (1.0 + 0.001 * i));
+      }
+    nlohmann::json f = {{"name", "bench"}, {"units", {{"length", "m"}, {"speed", "m/s"}}}, {"x0", -10000.0},
+                        {"z0", 0.0}, {"dx", 20000.0 / (nx - 1)}, {"dz", 2000.0 / (nz - 1)}, {"nx", nx}, {"nz", nz},
+                        {"u", u}, {"w", w}};
+    auto r = t::post_json(c, "/v1/windfields", f);
+    const std::string path = "/v1/windfields/" + t::body_json(r).value("id", "");
+    f = nlohmann::json();
+    u = w = nlohmann::json();
+    malloc_trim(0);
+    const long before = rss_kib();
+    std::atomic<bool> reading{true};
+    std::atomic<long> peak{before};
+    std::thread sampler([&] {
+      while (reading) {
+        peak = std::max(peak.load(), rss_kib());
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
+    std::vector<std::thread> readers;
+    for (int i = 0; i < 64; ++i)
+      readers.emplace_back([&, port = s.port()] {
+        httplib::Client k("127.0.0.1", port);
+        k.set_read_timeout(60);
+        k.Get(path.c_str(), [](const char*, std::size_t) {
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+          return true;
+        });
+      });
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    report("64 GETs of an 8.1 MB wind field", s.port());
+    for (auto& t : readers) t.join();
+    reading = false;
+    sampler.join();
+    std::printf("%-44s %10s %10s %10ld   (RSS before the reads: %ld MiB)\n", "  peak RSS during the 64 GETs", "", "",
+                peak.load() / 1024, before / 1024);
   }
   return 0;
 }

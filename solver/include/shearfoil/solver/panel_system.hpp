@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <atomic>
 #include <vector>
 
 #include "shearfoil/solver/geometry.hpp"
@@ -26,11 +27,16 @@
 
 namespace shearfoil::solver {
 
+// Thrown by a set-up step that saw its cancel flag raised.
+struct set_up_canceled {};
+
 class panel_system {
  public:
   // zero_lift_angle: angle of attack of zero lift (radians, negative for
-  // positive camber). Throws std::runtime_error when a matrix is singular.
-  panel_system(const panel_geometry& g, double zero_lift_angle);
+  // positive camber). Throws std::runtime_error when a matrix is singular,
+  // and set_up_canceled when `cancel` is raised (read between the influence
+  // matrices and each of the two LU factorisations).
+  panel_system(const panel_geometry& g, double zero_lift_angle, const std::atomic<bool>* cancel = nullptr);
 
   // Source strengths for onset velocities v0 at the control points (eq. 2.20),
   // with the Kutta-compatible split of split_sources().

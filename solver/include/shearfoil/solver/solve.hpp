@@ -54,14 +54,16 @@ class prepared_airfoil {
   struct impl;
   std::unique_ptr<impl> p_;
   bool ready_ = false;
-  friend prepared_airfoil prepare(const solve_case&, solve_status&, std::string&);
+  friend prepared_airfoil prepare(const solve_case&, solve_status&, std::string&, const std::atomic<bool>*);
   friend void prepare_grid(prepared_airfoil&, const domain&, bool, const std::atomic<bool>*);
   friend solve_result solve(const prepared_airfoil&, const solve_case&, const onset_model&, const solve_control&);
 };
 
 // Prepares the airfoil of `c` (its shape, panels and control point); status is
 // ok, bad_input, bad_geometry or singular, with a message.
-prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string& message);
+// `cancel` raised during the panel system's set-up: status canceled.
+prepared_airfoil prepare(const solve_case& c, solve_status& status, std::string& message,
+                         const std::atomic<bool>* cancel = nullptr);
 
 // Also prepares the parts of a rotational solve that depend only on the airfoil
 // and the square d (the grid, its kernel tables, the panels' influence at the
