@@ -44,8 +44,8 @@ info:
     - Wall time: one run of a job may take `--job-time-limit` seconds (default 300);
       past it the job is `failed` with "time limit exceeded ..." and keeps its progress.
       Cancel stops a running solve within milliseconds (the solver reads the cancel
-      flag inside every long loop; only the panel factorisation, tenths of a second at
-      600 panels, runs to its end). A shutdown that interrupts a job counts as one of
+      flag inside every long loop of its set-up and iterations; only each of the panel
+      system's two LU factorisations, about 0.1 CPU-s at 1200 panels, runs to its end). A shutdown that interrupts a job counts as one of
       its attempts: after 3 the job is `failed`.
     - Connections: a whole request (head and body) must arrive within
       `--request-timeout` seconds of its first byte (default 20), else 408 and the

@@ -264,7 +264,7 @@ vorticity_grid::vorticity_grid(const domain& d, const panel_geometry& g, const o
   // tables (tens of milliseconds at 321^2).
   if (cancel && cancel->load(std::memory_order_relaxed)) return;
   conv_ = std::make_shared<grid_convolver>(n, k);
-  set_onset();
+  set_onset(cancel);
 }
 
 vorticity_grid::vorticity_grid(const vorticity_grid& o, const onset_model& onset)
@@ -274,7 +274,7 @@ vorticity_grid::vorticity_grid(const vorticity_grid& o, const onset_model& onset
   set_onset();
 }
 
-void vorticity_grid::set_onset() {
+void vorticity_grid::set_onset(const std::atomic<bool>* cancel) {
   const domain& d = d_;
   const int n = n_;
   const onset_model& onset = *onset_;
@@ -284,6 +284,7 @@ void vorticity_grid::set_onset() {
   zeta0_.resize(nodes_.size());
   psi0_.resize(nodes_.size());
   for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    if (cancel && k % 1024 == 0 && cancel->load(std::memory_order_relaxed)) return;  // the caller drops this grid
     const vec2 v = onset.velocity(nodes_[k]);
     u0_[k] = v.x;
     v0_[k] = v.y;

@@ -239,9 +239,9 @@ TEST(WindFields, PostJsonAndCsvThenListAndGetRoundTrip) {
   for (const char* p : {"/v1/windfields/wf_999", "/v1/windfields/1", "/v1/windfields/wf_0",
                         "/v1/windfields/wf_01", "/v1/windfields/abc", "/v1/windfields/wf_1/u"})
     expect_problem(c.Get(p), 404, p);
-  auto wrong = c.Delete(("/v1/windfields/" + id).c_str());
-  expect_problem(wrong, 405, "DELETE field");
-  EXPECT_EQ(wrong->get_header_value("Allow"), "GET, HEAD");
+  auto wrong = c.Put(("/v1/windfields/" + id).c_str(), "{}", "application/json");
+  expect_problem(wrong, 405, "PUT field");
+  EXPECT_EQ(wrong->get_header_value("Allow"), "GET, HEAD, DELETE");
   EXPECT_EQ(c.Head(("/v1/windfields/" + id).c_str())->status, 200);
 }
 

@@ -4,9 +4,14 @@
 // input validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
+#include <pthread.h>
+#include <thread>
+#include <time.h>
 
 #include "shearfoil/solver.hpp"
 #include "shearfoil/solver/geometry.hpp"
@@ -239,4 +244,50 @@ TEST(Polar, PointsEqualSingleSolvesAndTheSlopeMatchesTheExactJoukowski) {
   solve_case j3 = j;
   j3.alpha_deg = 3.0;
   EXPECT_EQ(pj[1].cl, solve(j3).cl);
+}
+
+// Cancel inside the set-up (panel system, the grid's blocked nodes, cell
+// fractions and kernel tables, the influence at the grid nodes): the solve
+// returns within a few milliseconds of CPU time of the flag, wherever it is
+// raised. Thread CPU time, so the figure does not depend on the machine's load.
+TEST(Properties, CancelDuringTheSetUpReturnsWithinMillisecondsOfCpuTime) {
+  solve_case c = naca(0.02, 0.4, 0.12, 4, 150, 150);
+  c.onset = gaussian_jet{1.0, 0.5, 0.01};
+  c.grid_domain.grid = 321;
+  c.iterate.max = 1000;
+  c.iterate.tolerance = 1e-300;
+  double slowest = 0;
+  for (double at : {0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.45}) {
+    std::atomic<bool> stop{false};
+    solve_control ctl;
+    ctl.cancel = &stop;
+    bool started_iterating = false;
+    ctl.progress = [&](int, double) { started_iterating = true; };
+    solve_result r;
+    double end_cpu = 0;
+    std::thread t([&] {
+      r = solve(c, ctl);
+      timespec ts;
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      end_cpu = ts.tv_sec + 1e-9 * ts.tv_nsec;
+    });
+    clockid_t clock;
+    pthread_getcpuclockid(t.native_handle(), &clock);
+    double flag_cpu = 0;
+    for (;;) {
+      timespec ts;
+      clock_gettime(clock, &ts);
+      flag_cpu = ts.tv_sec + 1e-9 * ts.tv_nsec;
+      if (flag_cpu >= at) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    stop = true;
+    t.join();
+    EXPECT_EQ(r.status, solve_status::canceled) << "flag at " << flag_cpu << " CPU-s";
+    EXPECT_FALSE(started_iterating) << "still in the set-up at " << at << " CPU-s";
+    // Measured 0-7 ms (60-77 ms before the grid's cell fractions read the flag).
+    EXPECT_LT(end_cpu - flag_cpu, 0.03) << "flag at " << flag_cpu << " CPU-s";
+    slowest = std::max(slowest, end_cpu - flag_cpu);
+  }
+  std::printf("[ figures ] cancel in set-up: at most %.1f ms of CPU after the flag\n", slowest * 1e3);
 }

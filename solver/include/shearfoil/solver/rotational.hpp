@@ -132,7 +132,7 @@ class vorticity_grid {
   std::shared_ptr<const std::vector<double>> outside_store_;
   const std::vector<double>& outside_;
   const onset_model* onset_;
-  void set_onset();
+  void set_onset(const std::atomic<bool>* cancel = nullptr);  // stops early when cancel is raised
   std::vector<double> u0_, v0_, zeta0_, psi0_;
   std::shared_ptr<grid_convolver> conv_;  // kernels: 0 = u, 1 = v, 2 = psi of a unit cell
   double reach_ = 0.0, ca_ = 1.0, sa_ = 0.0;  // continuation length; wind direction

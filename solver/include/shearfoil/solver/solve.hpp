@@ -24,10 +24,10 @@ struct solve_control {
   // When set and true, the solve stops and returns status canceled. It is
   // read inside every long loop (grid set-up, influence at the grid nodes,
   // each iteration's area integrals and stream function, the angles of a
-  // polar), so a solve stops within a few milliseconds of it; only the
-  // panel system (N^2 influence coefficients and two N x N LU
-  // factorisations: hundredths of a second at 300 panels, tenths at 600,
-  // growing as N^3) runs to its end. The caller sets it for any reason (a cancel, a
+  // polar), so a solve stops within a few milliseconds of it; the panel
+  // system reads it between its N^2 influence coefficients and each of its
+  // two N x N LU factorisations, which run to their end (hundredths of a
+  // second at 300 panels, about 0.1 s at 1200, growing as N^3). The caller sets it for any reason (a cancel, a
   // deadline, a shutdown): the solver does not know which.
   const std::atomic<bool>* cancel = nullptr;
 };
