@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <functional>
 
 #include "service/hostile_support.hpp"
 
@@ -67,6 +68,21 @@ std::int64_t file_size(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 ? static_cast<std::int64_t>(st.st_size) : -1;
 }
 
+// The database file's size once a checkpoint has moved the WAL into it and
+// `done(size)` holds (a passive checkpoint gives way to the server's own
+// background one: retried for up to 5 s); the last size seen otherwise.
+std::int64_t checkpointed_size(test_server& s, const std::function<bool(std::int64_t)>& done) {
+  std::int64_t size = -1;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  do {
+    s.store().checkpoint();
+    size = file_size(s.config().db_path);
+    if (done(size)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  } while (std::chrono::steady_clock::now() < give_up);
+  return size;
+}
+
 // ------------------------------------------------------------------ DELETE and quota
 
 TEST(HostileStorage, AWindFieldNamedByAQueuedJobIs409UntilTheJobEndsThenDeleteFreesIt) {
@@ -75,9 +91,9 @@ TEST(HostileStorage, AWindFieldNamedByAQueuedJobIs409UntilTheJobEndsThenDeleteFr
   const std::string kept = post_field(c, big_field(40, 20, "kept"));
   const std::string id = post_field(c, big_field(300, 100, "doomed"));  // ~1.2 MB of JSON
   ASSERT_FALSE(id.empty());
-  if (!engine_is_postgres()) s.store().checkpoint();
-  const std::int64_t with_field = engine_is_postgres() ? 0 : file_size(s.config().db_path);
   const std::int64_t field_bytes = s.store().windfield_bytes();
+  const std::int64_t with_field =
+      engine_is_postgres() ? 0 : checkpointed_size(s, [&](std::int64_t n) { return n > field_bytes; });
 
   const std::string job = submit(c, case_on(id));
   ASSERT_FALSE(job.empty());
@@ -110,8 +126,8 @@ TEST(HostileStorage, AWindFieldNamedByAQueuedJobIs409UntilTheJobEndsThenDeleteFr
   if (engine_is_postgres()) return;
   // The file gives the field's pages back (auto_vacuum=INCREMENTAL; the
   // truncation lands at the checkpoint).
-  s.store().checkpoint();
-  const std::int64_t after = file_size(s.config().db_path);
+  const std::int64_t after =
+      checkpointed_size(s, [&](std::int64_t n) { return n < with_field - field_bytes * 9 / 10; });
   EXPECT_LT(after, with_field - field_bytes * 9 / 10)
       << "file " << with_field << " -> " << after << " bytes; the field had " << field_bytes;
 }
