@@ -60,6 +60,7 @@ add_library(shearfoil_service STATIC
   service/api_support.cpp
   service/api_sweeps.cpp
   service/api_wind_fields.cpp
+  service/api_plots.cpp
   service/browser_guard.cpp
   service/config.cpp
   service/connections.cpp

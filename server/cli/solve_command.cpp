@@ -147,7 +147,7 @@ int solve_command(const std::vector<std::string>& args) {
       std::fwrite(text.data(), 1, text.size(), stdout);
       std::fflush(stdout);
     } else if (csv) {
-      const std::string text = contract::table_to_csv(outcome.result.value("table", json::object()));
+      const std::string text = contract::sweep_csv(outcome.result);
       std::fwrite(text.data(), 1, text.size(), stdout);
       std::fflush(stdout);
     } else if (table) {

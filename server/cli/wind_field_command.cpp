@@ -26,11 +26,11 @@ constexpr const char* usage =
     "POST /v1/windfields takes (JSON), or its CSV form.\n"
     "\n"
     "options (lengths in --length units, speeds in --speed units):\n"
-    "  --length m|ft             length unit (default ft)\n"
-    "  --speed m/s|ft/s|kt       speed unit (default kt)\n"
+    "  --length m|ft             length unit (default m, as the API)\n"
+    "  --speed m/s|ft/s|kt       speed unit (default m/s, as the API)\n"
     "  --nx N, --nz N            nodes in x and z (default 49 and 17; nx*nz <= 250000)\n"
-    "  --x-min X, --x-max X      x range (default -6000 ft to 6000 ft)\n"
-    "  --z-min Z, --z-max Z      altitude range (default 0 to 2000 ft)\n"
+    "  --x-min X, --x-max X      x range (default -6000 ft to 6000 ft, given in --length)\n"
+    "  --z-min Z, --z-max Z      altitude range (default 0 to 2000 ft, given in --length)\n"
     "  --radius R                downdraft radius (default 1000 m)\n"
     "  --max-outflow U           peak outflow (default 10 m/s)\n"
     "  --max-outflow-altitude Z  altitude of the peak outflow (default 60 m)\n"
@@ -43,7 +43,7 @@ constexpr const char* usage =
 
 // The command line, in the units it names (lengths in `length`, speeds in `speed`).
 struct options {
-  std::string length = "ft", speed = "kt", name;
+  std::string length = "m", speed = "m/s", name;  // the API's defaults
   bool csv = false, onset = false, pretty = false;
   double nx = 49, nz = 17;
   std::optional<double> x_min, x_max, z_min, z_max, radius, max_outflow, max_outflow_altitude, outflow_depth,

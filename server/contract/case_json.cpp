@@ -6,7 +6,10 @@
 #include "contract/case_json.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -16,6 +19,7 @@
 #include "contract/detail.hpp"
 #include "contract/viscous_json.hpp"
 #include "contract/wind_field.hpp"
+#include "shearfoil/solver/geometry.hpp"
 
 namespace shearfoil::contract {
 namespace {
@@ -78,6 +82,25 @@ std::optional<solver::airfoil> check_airfoil(const json& document, const json& n
         out.push_back({{"airfoil", "camber_position"}, "must be > 0 when camber > 0"});
         return std::nullopt;
       }
+    }
+    return n;
+  }
+  if (type == "naca5") {
+    // "LPQTT": design lift 0.15 L, camber position P, Q = 1 reflexed, thickness TT %.
+    const std::string code = a.at("code").get<std::string>();
+    solver::naca5 n;
+    n.trailing_edge = trailing_edge_of(a);
+    n.design_lift = code[0] - '0';
+    n.camber_position = code[1] - '0';
+    n.reflexed = code[2] == '1';
+    n.thickness = ((code[3] - '0') * 10 + (code[4] - '0')) / 100.0;
+    solver::naca5_constants k;
+    std::string why = code[2] > '1' ? std::string("the third digit must be 0 (standard mean line) or 1 (reflexed)")
+                                    : solver::naca5_mean_line(n, k);
+    if (why.empty() && n.thickness == 0.0) why = "the thickness digits (the last two) must not be 00";
+    if (!why.empty()) {
+      out.push_back({{"airfoil", "code"}, why});
+      return std::nullopt;
     }
     return n;
   }
@@ -350,9 +373,86 @@ std::optional<wind_onset> check_wind_onset(json& onset, const windfield_resolver
       out.push_back({{"onset", "field"}, e});
       return std::nullopt;
     }
+    w.grid_bounds = std::array<double, 4>{g.x0, g.x0 + (g.nx - 1) * g.dx, g.z0, g.z0 + (g.nz - 1) * g.dz};
     w.model = std::make_shared<const solver::wind_model>(std::move(g));
   }
+  w.extrapolate = onset.value("extrapolation", "none") == "edge";
   return w;
+}
+
+// A length in metres as the case states lengths: "150 ft" (6 significant digits).
+std::string length_text(double metres, const wind_onset& w) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g", metres / solver::to_metres(w.length) + 0.0);
+  return std::string(buf) + " " + w.length_name;
+}
+
+// Whether v (m) lies in [lo, hi] (m), within round-off of the extent.
+bool within(double v, double lo, double hi) {
+  const double slack = 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi)});
+  return v >= lo - slack && v <= hi + slack;
+}
+
+// The rules every station of a wind-field case must meet before anything is
+// solved: its computational square stays above the ground (any field), and the
+// station itself lies inside a gridded field unless extrapolation is "edge".
+// `at` is the pointer of the station's x and of its altitude.
+void check_station(const json& normalized, const wind_onset& w, double x_m, double z_m, const tokens& x_at,
+                   const tokens& z_at, std::vector<diag>& out) {
+  const json& dom = normalized.at("domain");
+  const double half = 0.5 * dom.at("size").get<double>(), center_y = dom.at("center").at(1).get<double>();
+  const double bottom = z_m + (center_y - half) * w.chord;
+  if (bottom < -1e-9 * w.chord)
+    out.push_back({z_at, "the computational square reaches " + length_text(-bottom, w) +
+                             " below the ground at altitude " + length_text(z_m, w) + " (its lower edge is " +
+                             length_text(z_m - bottom, w) + " below the station: domain.size " +
+                             number_text(2 * half) + " chords of " + length_text(w.chord, w) +
+                             "); fly higher or use a smaller domain.size"});
+  if (!w.grid_bounds || w.extrapolate) return;
+  const auto& b = *w.grid_bounds;
+  const std::string advice = "; keep it inside the grid, or set /onset/extrapolation to \"edge\" to hold the edge "
+                             "winds beyond it";
+  if (!within(x_m, b[0], b[1]))
+    out.push_back({x_at, "x = " + length_text(x_m, w) + " is outside the wind field's grid (x from " +
+                             length_text(b[0], w) + " to " + length_text(b[1], w) + ")" + advice});
+  if (!within(z_m, b[2], b[3]))
+    out.push_back({z_at, "altitude " + length_text(z_m, w) + " is outside the wind field's grid (altitude from " +
+                             length_text(b[2], w) + " to " + length_text(b[3], w) + ")" + advice});
+}
+
+// Every station of a station case, wind-field polar or flight.
+void check_stations(const json& normalized, const wind_onset& w, case_kind kind, const sweep_plan& plan,
+                    std::vector<diag>& out) {
+  if (kind != case_kind::flight) {
+    check_station(normalized, w, w.station.x, w.station.altitude, {"onset", "station", "x"},
+                  {"onset", "station", "altitude"}, out);
+    if (kind == case_kind::station && out.empty()) {
+      // One station, one attitude: its square is known now.
+      solver::domain square;
+      const json& dom = normalized.at("domain");
+      square.size = dom.at("size").get<double>();
+      square.center = to_vec2(dom.at("center"));
+      const std::string e =
+          square_outside_grid(w, square, w.station.x, w.station.altitude, normalized.at("alpha_deg").get<double>());
+      if (!e.empty()) out.push_back({{"domain", "size"}, e});
+    }
+    return;
+  }
+  const json& x = normalized.at("sweep").at("x");
+  for (std::size_t i = 0; i < plan.x.size(); ++i) {
+    // A range is checked at its ends (the stations between lie between them).
+    if (x.is_object() && i != 0 && i + 1 != plan.x.size()) continue;
+    tokens x_at = x.is_array() ? tokens{"sweep", "x", std::to_string(i)}
+                               : tokens{"sweep", "x", i == 0 ? "from" : "to"};
+    for (std::size_t a = 0; a < plan.altitudes.size(); ++a) {
+      std::vector<diag> found;
+      check_station(normalized, w, plan.x[i], plan.altitudes[a], x_at, {"sweep", "altitudes", std::to_string(a)},
+                    found);
+      for (auto& d : found)
+        if (std::none_of(out.begin(), out.end(), [&](const diag& o) { return o.path == d.path; }))
+          out.push_back(std::move(d));
+    }
+  }
 }
 
 // The angles of a polar: a list, or from..to by step (to included when it
@@ -396,6 +496,56 @@ void flight_path(const json& sweep, double lf, sweep_plan& plan) {
   plan.compare_uniform = sweep.at("compare_uniform").get<bool>();
 }
 }  // namespace
+
+std::string square_outside_grid(const wind_onset& w, const solver::domain& square, double x_m, double z_m,
+                                double alpha_deg) {
+  if (!w.grid_bounds || w.extrapolate || w.model_kind == solver::station_model::uniform_center) return {};
+  // The square in the path frame: turned by the attitude for the rotational
+  // model over the grid (its nodes are sampled), axis-aligned corners for the
+  // four-corner rule (eq. 4.7).
+  const double a = alpha_deg * std::numbers::pi / 180.0;
+  const double turn = w.rule == solver::interpolation::four_corner ? 1.0 : std::abs(std::cos(a)) + std::abs(std::sin(a));
+  const double reach = 0.5 * square.size * w.chord * turn;
+  const auto& b = *w.grid_bounds;
+  const double x_lo = x_m - reach, x_hi = x_m + reach, z_lo = z_m - reach, z_hi = z_m + reach;
+  std::string beyond;
+  if (!within(x_lo, b[0], b[1])) beyond = "x = " + length_text(x_lo, w);
+  else if (!within(x_hi, b[0], b[1])) beyond = "x = " + length_text(x_hi, w);
+  else if (!within(z_lo, b[2], b[3])) beyond = "altitude " + length_text(z_lo, w);
+  else if (!within(z_hi, b[2], b[3])) beyond = "altitude " + length_text(z_hi, w);
+  if (beyond.empty()) return {};
+  return "the computational square around the station (x = " + length_text(x_m, w) + ", altitude " +
+         length_text(z_m, w) + ", " + length_text(reach, w) + " each way at this attitude) reaches " + beyond +
+         ", outside the wind field's grid (x from " + length_text(b[0], w) + " to " + length_text(b[1], w) +
+         ", altitude " + length_text(b[2], w) + " to " + length_text(b[3], w) +
+         "); use a smaller domain.size, keep the station farther inside, or set /onset/extrapolation to \"edge\"";
+}
+
+std::string pointer_message(const std::string& message) {
+  // The leading "name.sub: " of a solver message, when it is one.
+  std::size_t end = 0;
+  while (end < message.size() && (std::islower(static_cast<unsigned char>(message[end])) || message[end] == '_' ||
+                                  message[end] == '.' || std::isdigit(static_cast<unsigned char>(message[end]))))
+    ++end;
+  if (end == 0 || end + 1 >= message.size() || message[end] != ':' || message[end + 1] != ' ') return message;
+  std::string name = message.substr(0, end), rest = message.substr(end + 2);
+  static const std::pair<const char*, const char*> renamed[] = {
+      {"station", "onset/station"},     {"chord", "onset/chord"},       {"airspeed", "onset/airspeed"},
+      {"direction", "onset/direction"}, {"microburst", "onset/field"},  {"wind_field", "onset/field"}};
+  std::string pointer = name;
+  for (auto [from, to] : renamed) {
+    const std::string f = from;
+    if (name == f || name.starts_with(f + ".")) {
+      pointer = to + name.substr(f.size());
+      if (f == "wind_field") pointer = to;  // size, origin: the grid as a whole
+      break;
+    }
+  }
+  std::replace(pointer.begin(), pointer.end(), '.', '/');
+  const std::string gives = "local wind gives ";
+  if (rest.starts_with(gives)) rest = gives + pointer_message(rest.substr(gives.size()));
+  return "/" + pointer + ": " + rest;
+}
 
 const char* to_string(case_kind kind) {
   switch (kind) {
@@ -463,6 +613,7 @@ parsed_case parse_case(const json& submitted, const windfield_resolver& resolver
       }
     }
   }
+  if (diags.empty() && onset_wind) check_stations(normalized, *onset_wind, kind, plan, diags);
   if (!diags.empty()) {
     result.errors = detail::field_errors_of(diags);
     return result;

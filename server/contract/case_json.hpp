@@ -10,6 +10,7 @@
 // (running a parsed case, sweep tables), assets.hpp (embedded files).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -44,7 +45,24 @@ struct wind_onset {
   solver::station_model model_kind = solver::station_model::rotational;
   solver::station station;    // m (used by station solves and wind-field polars)
   double station_x_given = 0.0, station_altitude_given = 0.0;  // case units
+  // A gridded field's extent (m): x_min, x_max, z_min, z_max; none for the
+  // analytic microburst, which is defined everywhere above the ground.
+  std::optional<std::array<double, 4>> grid_bounds;
+  bool extrapolate = false;   // onset.extrapolation "edge": hold the edge winds outside the grid
 };
+
+// Why the computational square of a station solve (its `square` in chords,
+// centred on the station at x_m, z_m, turned by the attitude alpha_deg)
+// reaches outside the onset's gridded field, in the case's own units; "" when
+// it stays inside, the field is analytic, or extrapolation is "edge". The
+// uniform-centre model samples only the station itself.
+std::string square_outside_grid(const wind_onset& w, const solver::domain& square, double x_m, double z_m,
+                                double alpha_deg);
+
+// A solver message "domain.size: must be > 0" (or "station: local wind gives
+// alpha_deg: ...") with its dotted field names as the case's JSON pointers
+// ("/domain/size: must be > 0"); other text unchanged.
+std::string pointer_message(const std::string& message);
 
 // A sweep: the angles of a polar, or the path of a flight.
 struct sweep_plan {

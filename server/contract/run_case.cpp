@@ -107,6 +107,10 @@ solver::crossing_options crossing_of(const parsed_case& c, const run_control& co
   o.rule = w.rule;
   o.model = w.model_kind;
   o.cancel = control.cancel;
+  // A square that leaves a gridded field fails its row, in the case's units.
+  o.row_check = [&w, square = o.base.grid_domain](const solver::crossing_row& r) {
+    return square_outside_grid(w, square, r.x, r.altitude, r.alpha_deg);
+  };
   return o;
 }
 
@@ -122,7 +126,8 @@ run_outcome run_single(const parsed_case& c, const run_control& control) {
       if (control.progress) control.progress(iteration, 0);
     };
   sc.cancel = control.cancel;
-  const solver::solve_result r = control.solve ? control.solve(*c.value, sc) : solver::solve(*c.value, sc);
+  solver::solve_result r = control.solve ? control.solve(*c.value, sc) : solver::solve(*c.value, sc);
+  r.message = pointer_message(r.message);
   run_outcome out;
   out.result = result_to_json(r, c.normalized);
   out.status = r.status;
@@ -161,6 +166,7 @@ run_outcome run_station(const parsed_case& c, const run_control& control) {
     row.message = r.message = t.message.empty() ? "the station was not solved" : t.message;
   }
   // The row's status is the station's (a failure before solving is in both).
+  row.message = pointer_message(row.message);
   r.status = row.status;
   r.message = row.message;
   if (!has_numbers(row.status)) r.converged = false;
@@ -243,11 +249,12 @@ run_outcome run_polar(const parsed_case& c, const run_control& control) {
     }
     row.push_back(ok && r.converged);
     row.push_back(ok ? json(std::max(0, r.iterations)) : json(nullptr));
+    const std::string message = pointer_message(r.message);
     row.push_back(solver::to_string(r.status));
-    row.push_back(r.message);
+    row.push_back(message);
     rows.push_back(std::move(row));
     statuses.push_back(r.status);
-    messages.push_back(r.message);
+    messages.push_back(message);
     converged.push_back(ok && r.converged);
   };
 
@@ -350,8 +357,9 @@ run_outcome run_flight(const parsed_case& c, const run_control& control) {
                      r.cm_le_prime, r.cm_c4_prime, r.cl, r.cd, r.cm_le, r.cm_c4})
       row.push_back(computed(v));
     row.push_back(ok && r.converged);
+    const std::string message = pointer_message(r.message);
     row.push_back(solver::to_string(r.status));
-    row.push_back(r.message);
+    row.push_back(message);
     if (compare) {
       const solver::crossing_row* u = k < cmp.rows.size() ? &cmp.rows[k] : nullptr;
       const bool uok = u && has_numbers(u->status);
@@ -360,7 +368,7 @@ run_outcome run_flight(const parsed_case& c, const run_control& control) {
     }
     rows.push_back(std::move(row));
     statuses.push_back(r.status);
-    messages.push_back(r.message);
+    messages.push_back(message);
     converged.push_back(ok && r.converged);
   }
   json table = {{"columns", std::move(columns)}, {"units", std::move(units)}, {"rows", std::move(rows)}};
@@ -368,9 +376,9 @@ run_outcome run_flight(const parsed_case& c, const run_control& control) {
   // The crossing knows when nothing could be prepared, even for one row.
   if (t.status != solve_status::ok && t.status != out.status) {
     out.status = t.status;
-    out.message = t.message;
+    out.message = pointer_message(t.message);
     out.result["status"] = solver::to_string(t.status);
-    out.result["message"] = t.message;
+    out.result["message"] = out.message;
   }
   return out;
 }
@@ -465,6 +473,90 @@ std::string table_to_csv(const json& table) {
   for (const auto& r : *rows)
     if (r.is_array()) line(r);
   return out;
+}
+
+namespace {
+
+// One line of a case's scalar members: "speed 1, shear 0.5"; nested objects
+// by their type (and a grid by its size), long arrays left out.
+std::string members_text(const json& o) {
+  std::string out;
+  auto add = [&](const std::string& part) { out += (out.empty() ? "" : ", ") + part; };
+  for (auto it = o.begin(); it != o.end(); ++it) {
+    const json& v = it.value();
+    if (it.key() == "type") continue;
+    if (v.is_number() || v.is_string() || v.is_boolean()) {
+      add(it.key() + " " + (v.is_string() ? v.get<std::string>() : v.is_boolean() ? v.dump() : csv_number(v)));
+    } else if (v.is_object() && v.contains("type") && v["type"].is_string()) {
+      std::string t = it.key() + " " + v["type"].get<std::string>();
+      if (v.contains("nx") && v.contains("nz")) t += " " + v["nx"].dump() + " x " + v["nz"].dump() + " nodes";
+      if (v.contains("id") && v["id"].is_string()) t += " " + v["id"].get<std::string>();
+      add(t);
+    } else if (v.is_object()) {
+      std::string inner;
+      for (auto m = v.begin(); m != v.end(); ++m)
+        if (m.value().is_number() || m.value().is_string())
+          inner += (inner.empty() ? "" : " ") + m.key() + " " +
+                   (m.value().is_string() ? m.value().get<std::string>() : csv_number(m.value()));
+      if (!inner.empty()) add(it.key() + " (" + inner + ")");
+    }
+  }
+  return out;
+}
+
+std::string airfoil_text(const json& a) {
+  const std::string type = a.value("type", std::string());
+  if (a.contains("code") && a["code"].is_string()) return "NACA " + a["code"].get<std::string>();
+  if (type == "naca4")
+    return "NACA 4-digit, camber " + csv_number(a.value("camber", json(0.0))) + " at " +
+           csv_number(a.value("camber_position", json(0.0))) + ", thickness " + csv_number(a.value("thickness", json(0.0)));
+  if (type == "joukowski") return "Joukowski, " + members_text(a);
+  if (a.contains("name") && a["name"].is_string() && !a["name"].get<std::string>().empty())
+    return a["name"].get<std::string>() + " (coordinates)";
+  return type;
+}
+
+// One comment line: no line breaks inside.
+std::string comment(const std::string& text) {
+  std::string out = "# ";
+  for (char ch : text) out += (ch == '\r' || ch == '\n') ? ' ' : ch;
+  return out + "\r\n";
+}
+
+}  // namespace
+
+std::string sweep_csv(const json& result) {
+  if (!result.is_object() || !result.contains("table")) return {};
+  const json& table = result["table"];
+  if (result.value("kind", std::string()) != "polar" || !table.is_object() || !table.contains("columns"))
+    return table_to_csv(table);
+  static const std::pair<const char*, const char*> labels[] = {
+      {"alpha_deg", "alpha (deg)"},      {"cl", "Cl"},
+      {"cd", "Cd"},                      {"cm_le", "Cm_le"},
+      {"cm_c4", "Cm_c/4"},               {"cl_prime", "Cl' (V_air)"},
+      {"cm_le_prime", "Cm_le' (V_air)"}, {"cm_c4_prime", "Cm_c/4' (V_air)"},
+      {"local_speed", "q (V_air)"},      {"flow_angle_deg", "theta (deg)"}};
+  json labelled = table;
+  for (auto& col : labelled["columns"])
+    for (auto [name, label] : labels)
+      if (col.is_string() && col.get<std::string>() == name) col = label;
+
+  const json& c = result.value("case", json::object());
+  std::string out = comment("shearfoil " + std::string(version()) + " polar");
+  if (c.contains("airfoil") && c["airfoil"].is_object()) out += comment("airfoil: " + airfoil_text(c["airfoil"]));
+  if (c.contains("upper_panels") && c.contains("lower_panels"))
+    out += comment("panels: " + csv_field(c.value("panels", json(nullptr))) + " (" + csv_field(c["upper_panels"]) +
+                   " upper, " + csv_field(c["lower_panels"]) + " lower), control point " +
+                   csv_field(c.value("control_point", json(nullptr))));
+  if (c.contains("onset") && c["onset"].is_object())
+    out += comment("onset: " + c["onset"].value("type", std::string()) + ", " + members_text(c["onset"]));
+  if (c.contains("draft") && c["draft"].is_object())
+    out += comment("draft: " + c["draft"].value("type", std::string()) + ", " + members_text(c["draft"]));
+  if (c.contains("viscous") && c["viscous"].is_object()) out += comment("viscous: " + members_text(c["viscous"]));
+  else out += comment("viscous: none (inviscid; Cd is the surface-pressure integral)");
+  out += comment("Cl, Cd normal to and along the headwind; Cm_le about the leading edge, Cm_c/4 about (0.25, 0); "
+                 "nose-up positive");
+  return out + table_to_csv(labelled);
 }
 
 }  // namespace shearfoil::contract

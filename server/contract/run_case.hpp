@@ -62,4 +62,13 @@ run_outcome run_case(const parsed_case& c, const run_control& control = {});
 // that is not such a table.
 std::string table_to_csv(const nlohmann::json& table);
 
+// A sweep result document as CSV. A polar reads like XFOIL's polar files: a
+// block of comment lines ("# airfoil: NACA 0012", "# panels: ...", "# onset:
+// ...", "# viscous: ...", "# shearfoil <version>"), then a header of symbols
+// with units in ASCII ("alpha (deg)", "Cl", "Cd", "Cm_le", "Cm_c/4",
+// "Cl' (V_air)", ...: plain ASCII so that every spreadsheet and script reads
+// it), then table_to_csv's rows. A flight table is table_to_csv of its table
+// (field names as headers). "" for a document without a table.
+std::string sweep_csv(const nlohmann::json& result);
+
 }  // namespace shearfoil::contract

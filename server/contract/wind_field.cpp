@@ -390,11 +390,84 @@ std::string regular_axis(std::vector<double> values, const char* name, axis& a, 
 
 }  // namespace
 
+namespace {
+
+// The units a CSV states in a comment line "# units: length ft, speed kt"
+// (what `shearfoil windfield --csv` writes; case-insensitive, text after a
+// ';' ignored). Empty names when the file has no such line.
+struct csv_units_comment {
+  std::string length, speed;
+  int line = 0;       // the comment's line, 0 when there is none
+  std::string error;  // why the comment cannot be read ("" when it can)
+  int error_line = 0;
+};
+
+csv_units_comment units_comment(std::string_view text) {
+  csv_units_comment c;
+  int number = 0;
+  for (std::size_t start = 0; start <= text.size();) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    ++number;
+    std::string_view line = trim(text.substr(start, end - start));
+    start = end + 1;
+    if (line.empty() || line.front() != '#') continue;
+    line = trim(line.substr(1));
+    if (lower(line.substr(0, 6)) != "units:") continue;
+    if (c.line != 0) {
+      c.error_line = number;
+      c.error = "line " + std::to_string(number) + ": a second units comment (the first is on line " +
+                std::to_string(c.line) + ")";
+      return c;
+    }
+    c.line = number;
+    std::string_view body = trim(line.substr(6));
+    if (auto semi = body.find(';'); semi != std::string_view::npos) body = trim(body.substr(0, semi));
+    std::vector<std::string_view> parts;
+    split_fields(body, parts);
+    for (std::string_view part : parts) {
+      const std::size_t space = part.find_first_of(" \t");
+      const std::string key = lower(trim(part.substr(0, space)));
+      const std::string value = space == std::string_view::npos ? std::string() : std::string(trim(part.substr(space)));
+      solver::length_unit lu;
+      solver::speed_unit su;
+      if (key == "length" && detail::length_unit_of(value, lu)) c.length = value;
+      else if (key == "speed" && detail::speed_unit_of(value, su)) c.speed = value;
+      else {
+        c.error_line = number;
+        c.error = "line " + std::to_string(number) + ": the units comment must read \"# units: length m|ft, speed " +
+                  "m/s|ft/s|kt\", found \"" + detail::printable(part) + "\"";
+        return c;
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
 parsed_windfield windfield_from_csv(std::string_view text, const std::string& length, const std::string& speed,
                                     const std::string& name) {
   parsed_windfield r;
-  const std::string length_name = length.empty() ? "m" : length;
-  const std::string speed_name = speed.empty() ? "m/s" : speed;
+  // Units: the request's, else the file's comment, else m and m/s; a request
+  // that contradicts the comment is refused rather than silently winning.
+  const csv_units_comment comment = units_comment(text);
+  if (!comment.error.empty()) {
+    r.errors.push_back({"/csv/line/" + std::to_string(comment.error_line), comment.error});
+    return r;
+  }
+  auto disagree = [&](const char* key, const std::string& asked, const std::string& stated) {
+    if (asked.empty() || stated.empty() || asked == stated) return;
+    r.errors.push_back({std::string("/units/") + key,
+                        std::string("the request says ") + key + "=" + detail::printable(asked) +
+                            " but the CSV's units comment (line " + std::to_string(comment.line) + ") says " + key +
+                            " " + stated + "; leave the parameter out or make the two agree"});
+  };
+  disagree("length", length, comment.length);
+  disagree("speed", speed, comment.speed);
+  if (!r.errors.empty()) return r;
+  const std::string length_name = !length.empty() ? length : !comment.length.empty() ? comment.length : "m";
+  const std::string speed_name = !speed.empty() ? speed : !comment.speed.empty() ? comment.speed : "m/s";
   solver::length_unit lu;
   solver::speed_unit su;
   if (!detail::length_unit_of(length_name, lu))

@@ -36,7 +36,12 @@ parsed_windfield parse_windfield(const nlohmann::json& body);
 // lines starting with '#' are skipped. The grid is inferred from the distinct
 // x and z values, which must be equally spaced (within 1e-6 of the spacing),
 // and every (x, z) node must appear exactly once. `length` and `speed` name
-// the units ("" for the defaults m and m/s). Never throws.
+// the units the request gives ("" when it gives none). A comment line
+// "# units: length ft, speed kt" (as `shearfoil windfield --csv` writes)
+// states the file's units: they apply when the request gives none, and a
+// request that names another unit is an error at /units/length or
+// /units/speed. Without either the units are m and m/s (the default of every
+// wind-field document and case). Never throws.
 parsed_windfield windfield_from_csv(std::string_view text, const std::string& length, const std::string& speed,
                                     const std::string& name);
 

@@ -54,7 +54,7 @@ void get_table(const route_call& call) {
   if (csv) {
     res.status = 200;
     res.set_header("Content-Disposition", "attachment; filename=\"job-" + std::to_string(*id) + ".csv\"");
-    res.set_content(table_to_csv(table), "text/csv; charset=utf-8");
+    res.set_content(contract::sweep_csv(*result), "text/csv; charset=utf-8");
     return;
   }
   nlohmann::json body = table;

@@ -183,7 +183,8 @@ void handle(const api_context& c, const Request& req, Response& res) {
 const std::vector<route>& route_table() {
   static const std::vector<route> table = [] {
     std::vector<route> all;
-    for (auto part : {operation_routes(), job_routes(), result_routes(), sweep_routes(), wind_field_routes()})
+    for (auto part : {operation_routes(), job_routes(), result_routes(), sweep_routes(), wind_field_routes(),
+                      plot_routes()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
   }();

@@ -1,7 +1,7 @@
 // The route table of the HTTP API, and what route handlers share. A route is
 // its OpenAPI path template, the methods it answers and the handler of each;
 // every resource file (api_jobs.cpp, api_results.cpp, api_sweeps.cpp,
-// api_wind_fields.cpp, api_operations.cpp) contributes its routes, and
+// api_wind_fields.cpp, api_operations.cpp, api_plots.cpp) contributes its routes, and
 // http_api.cpp matches a request against the table and applies the checks
 // every route shares (404, 405, 401, 503 while draining: see http_api.hpp).
 //
@@ -50,6 +50,7 @@ std::vector<route> result_routes();      // api_results.cpp: result documents an
 std::vector<route> sweep_routes();       // api_sweeps.cpp: sweep tables and plots
 std::vector<route> wind_field_routes();  // api_wind_fields.cpp: stored wind fields
 std::vector<route> operation_routes();   // api_operations.cpp: health, metrics, schemas, page
+std::vector<route> plot_routes();        // api_plots.cpp: overlays of several jobs
 
 // Every route of the API, in match order (built once; never changes).
 const std::vector<route>& route_table();

@@ -110,7 +110,10 @@ std::string render_plot_svg(const plot_figure& f) {
         }
     const axis ay = nice_axis(ylo, yhi, 6);
     const int ydec = decimals_for(ay.step);
-    auto py = [&](double y) { return pbottom - panel_height * (y - ay.lo) / (ay.hi - ay.lo); };
+    auto py = [&](double y) {
+      const double f = (y - ay.lo) / (ay.hi - ay.lo);
+      return p.y_reversed ? ptop + panel_height * f : pbottom - panel_height * f;
+    };
 
     s += "<g class=\"panel\" id=\"panel-" + std::to_string(k) + "\">\n";
     // Grid, ticks and tick labels.
@@ -320,13 +323,18 @@ std::optional<plot_figure> sweep_figure(const nlohmann::json& result, const std:
     f.panels = {std::move(lift), std::move(moment)};
   } else if (kind == "polar") {
     const auto a = column(table, "alpha_deg"), cl = column(table, "cl"), cm = column(table, "cm_le");
+    const auto cm4 = column(table, "cm_c4");
     if (a.empty() || cl.empty() || cm.empty()) return fail("the polar table lacks alpha_deg, cl or cm_le");
     f.title = "Polar, " + job_label;
     f.x_label = std::string(alpha) + " (deg)";
     plot_panel lift{"Cl", {{"Cl", a, cl, 0}}};
-    plot_panel moment{"Cm,le", {{"Cm,le", a, cm, 1}}};
+    // The moment about the leading edge and about the quarter chord, as
+    // airfoil tables give the latter.
+    plot_panel moment{cm4.empty() ? "Cm,le" : "Cm", {{"Cm,le", a, cm, 1}}};
+    if (!cm4.empty()) moment.series.push_back({"Cm,c/4", a, cm4, 2});
     f.panels = {std::move(lift), std::move(moment)};
     f.legend = {{"Cl", 0, false}, {"Cm,le", 1, false}};
+    if (!cm4.empty()) f.legend.push_back({"Cm,c/4", 2, false});
   } else {
     return fail("the result is not a sweep (kind \"" + kind + "\")");
   }

@@ -1,7 +1,7 @@
 // Line plots of sweep tables as SVG (GET /v1/jobs/{id}/plot.svg):
 // a flight as Cl' and Cm_le' against x, one curve per altitude, dashed curves
 // for the uniform-centre-wind comparison (the seed's Figs. 5.16-5.18); a polar
-// as Cl and Cm_le against alpha. Panels are stacked and share the x range;
+// as Cl, and Cm_le beside Cm_c/4, against alpha. Panels are stacked and share the x range;
 // each has a frame, grid, ticks with labels and an axis title, and the figure
 // has a legend. A null (failed row) breaks its curve. All text is escaped;
 // the output is a self-contained SVG 1.1 document (well-formed XML).
@@ -25,6 +25,7 @@ struct plot_series {
 struct plot_panel {
   std::string y_label;
   std::vector<plot_series> series;
+  bool y_reversed = false;  // values grow downwards (Cp plots: suction up)
 };
 
 struct legend_entry {

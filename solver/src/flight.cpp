@@ -259,7 +259,9 @@ solve_result solve_row(const wind_model& model, const prepared_airfoil& pa, cons
   so_row.alpha_deg = row.alpha_deg;
   solve_case base = o.base;
   base.alpha_deg = row.alpha_deg;
-  if (std::string e = below_ground_error(row, so, o.chord); !e.empty()) {
+  std::string refused = o.row_check ? o.row_check(row) : std::string();
+  if (refused.empty()) refused = below_ground_error(row, so, o.chord);
+  if (std::string e = std::move(refused); !e.empty()) {
     row.status = solve_status::bad_input;
     row.message = e;
     kept.status = row.status;

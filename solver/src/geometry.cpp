@@ -1,4 +1,5 @@
-// Geometry stage: NACA 4-digit sections (eqs. 4.2-4.4), Joukowski sections
+// Geometry stage: NACA 4-digit sections (eqs. 4.2-4.4) and 5-digit sections
+// (Abbott & von Doenhoff's mean lines, below), Joukowski sections
 // (JOUKAR), user coordinates splined and re-paneled, panel orientation and
 // control points (PANEL, CNTCORD), and the zero-lift angle (ZLANGL, JOUKAR).
 #include "shearfoil/solver/geometry.hpp"
@@ -474,9 +475,137 @@ joukowski_map make_joukowski_map(const joukowski& j) {
   return m;
 }
 
+// ---------------------------------------------------------------- NACA 5-digit
+//
+// The mean lines of the NACA 5-digit sections, for a design lift coefficient
+// of 0.3 (L = 2), scaled in proportion to the design lift otherwise:
+//   standard (Q = 0):  y_c = k1/6 (x^3 - 3 m x^2 + m^2 (3 - m) x)     x < m
+//                      y_c = k1 m^3/6 (1 - x)                          x >= m
+//   reflexed (Q = 1):  y_c = k1/6 ((x - m)^3 - r (1 - m)^3 x - m^3 x + m^3)      x < m
+//                      y_c = k1/6 (r (x - m)^3 - r (1 - m)^3 x - m^3 x + m^3)    x >= m
+// with r = k2/k1. The constants m, k1 (and k2/k1) are the tabulated ones of
+// Abbott & von Doenhoff, "Theory of Wing Sections" (Dover 1959), sec. 6.6 and
+// the tables of the 5-digit mean lines in appendix II (the same values XFOIL's
+// NACA command uses; tests/solver/test_geometry.cpp checks our ordinates
+// against XFOIL 6.99's NACA 23012, 23015 and 23112 files).
+namespace {
+
+struct naca5_row {
+  double m, k1, k2_over_k1;
+};
+// Index P - 1, P = 1..5 (maximum camber near x = 0.05, ..., 0.25).
+constexpr naca5_row naca5_standard[5] = {
+    {0.0580, 361.400, 0.0}, {0.1260, 51.640, 0.0}, {0.2025, 15.957, 0.0}, {0.2900, 6.643, 0.0}, {0.3910, 3.230, 0.0}};
+// P = 2..5 ("221" to "251"); the tables give no reflexed line for P = 1.
+constexpr naca5_row naca5_reflexed[4] = {
+    {0.1300, 51.990, 0.000764}, {0.2170, 15.793, 0.00677}, {0.3180, 6.520, 0.0303}, {0.4410, 3.191, 0.1355}};
+
+naca4 naca5_thickness_form(const naca5& n) {
+  naca4 t;
+  t.thickness = n.thickness;
+  t.trailing_edge = n.trailing_edge;
+  return t;
+}
+
+naca5_constants checked_naca5(const naca5& n) {
+  naca5_constants k;
+  if (std::string e = naca5_mean_line(n, k); !e.empty()) throw std::invalid_argument("airfoil.code: " + e);
+  return k;
+}
+
+airfoil_nodes make_naca5(const naca5& n, int lower, int upper) {
+  if (!(n.thickness > 0.0 && n.thickness <= 0.5)) throw std::invalid_argument("airfoil.thickness: must be in (0, 0.5]");
+  checked_naca5(n);
+  const naca4 t = naca5_thickness_form(n);
+  // As make_naca4: standard_closed closes the published open trailing edge
+  // with the linear ramp x * y_t(1).
+  const double te_half_thickness = n.trailing_edge == naca_trailing_edge::standard_closed ? naca4_thickness(t, 1.0) : 0.0;
+  auto surface_point = [&](double x, bool up) {
+    const double yt = naca4_thickness(t, x) - te_half_thickness * x, yc = naca5_camber(n, x);
+    const double d = std::atan(naca5_camber_slope(n, x));
+    return up ? vec2{x - yt * std::sin(d), yc + yt * std::cos(d)} : vec2{x + yt * std::sin(d), yc - yt * std::cos(d)};
+  };
+  airfoil_nodes a;
+  a.lower = lower;
+  a.upper = upper;
+  for (int k = 0; k <= lower; ++k) a.nodes.push_back(surface_point(1.0 - cosine_fraction(k, lower), false));
+  for (int k = 1; k <= upper; ++k) a.nodes.push_back(surface_point(cosine_fraction(k, upper), true));
+  // The mean line ends at (0, 0) and (1, 0) (y_c(1) = 0 for both lines).
+  a.nodes.front() = {1.0, 0.0};
+  a.nodes.back() = {1.0, 0.0};
+  a.nodes[lower] = {0.0, 0.0};
+  a.zero_lift_angle = naca5_zero_lift_angle(n);
+  return a;
+}
+
+}  // namespace
+
+std::string naca5_mean_line(const naca5& n, naca5_constants& out) {
+  if (n.design_lift < 1 || n.design_lift > 9)
+    return "the first digit (design lift coefficient 0.15 L) must be 1 to 9";
+  if (!n.reflexed) {
+    if (n.camber_position < 1 || n.camber_position > 5)
+      return "the second digit (camber position) must be 1 to 5 for the standard mean line (210 to 250)";
+    const naca5_row& r = naca5_standard[n.camber_position - 1];
+    out = {r.m, r.k1, 0.0};
+    return {};
+  }
+  if (n.camber_position < 2 || n.camber_position > 5)
+    return "the second digit (camber position) must be 2 to 5 for the reflexed mean line (221 to 251)";
+  const naca5_row& r = naca5_reflexed[n.camber_position - 2];
+  out = {r.m, r.k1, r.k2_over_k1};
+  return {};
+}
+
+double naca5_camber(const naca5& n, double x) {
+  const naca5_constants k = checked_naca5(n);
+  const double m = k.m, r = k.k2_over_k1, scale = n.design_lift / 2.0;
+  x = std::clamp(x, 0.0, 1.0);
+  if (!n.reflexed) {
+    if (x < m) return scale * k.k1 / 6.0 * (x * x * x - 3.0 * m * x * x + m * m * (3.0 - m) * x);
+    return scale * k.k1 * m * m * m / 6.0 * (1.0 - x);
+  }
+  const double d = x - m, tail = r * (1.0 - m) * (1.0 - m) * (1.0 - m) * x + m * m * m * x - m * m * m;
+  if (x < m) return scale * k.k1 / 6.0 * (d * d * d - tail);
+  return scale * k.k1 / 6.0 * (r * d * d * d - tail);
+}
+
+double naca5_camber_slope(const naca5& n, double x) {
+  const naca5_constants k = checked_naca5(n);
+  const double m = k.m, r = k.k2_over_k1, scale = n.design_lift / 2.0;
+  x = std::clamp(x, 0.0, 1.0);
+  if (!n.reflexed) {
+    if (x < m) return scale * k.k1 / 6.0 * (3.0 * x * x - 6.0 * m * x + m * m * (3.0 - m));
+    return -scale * k.k1 * m * m * m / 6.0;
+  }
+  const double d = x - m, tail = r * (1.0 - m) * (1.0 - m) * (1.0 - m) + m * m * m;
+  if (x < m) return scale * k.k1 / 6.0 * (3.0 * d * d - tail);
+  return scale * k.k1 / 6.0 * (3.0 * r * d * d - tail);
+}
+
+double naca5_zero_lift_angle(const naca5& n) {
+  // alpha_L0 = -(1/pi) int_0^pi y_c'(x(t)) (cos t - 1) dt, x = (1 - cos t)/2,
+  // by Simpson's rule on each side of t(m), where y_c'' jumps (the slope is
+  // continuous and smooth on each side: the rule converges at fourth order;
+  // 2 x 2000 intervals leave less than 1e-12 rad).
+  const double m = checked_naca5(n).m, tm = std::acos(1.0 - 2.0 * m);
+  auto f = [&](double t) { return naca5_camber_slope(n, 0.5 * (1.0 - std::cos(t))) * (std::cos(t) - 1.0); };
+  auto simpson = [&](double a, double b) {
+    const int k = 2000;
+    const double h = (b - a) / k;
+    double sum = f(a) + f(b);
+    for (int i = 1; i < k; ++i) sum += (i % 2 ? 4.0 : 2.0) * f(a + i * h);
+    return sum * h / 3.0;
+  };
+  return -(simpson(0.0, tm) + simpson(tm, pi)) / pi;
+}
+
+double naca5_thickness(const naca5& n, double x) { return naca4_thickness(naca5_thickness_form(n), x); }
+
 airfoil_nodes make_airfoil(const airfoil& shape, int lower, int upper) {
   if (lower < 2 || upper < 2) throw std::invalid_argument("panels: need at least 2 panels on each surface");
   if (const auto* n = std::get_if<naca4>(&shape)) return make_naca4(*n, lower, upper);
+  if (const auto* n = std::get_if<naca5>(&shape)) return make_naca5(*n, lower, upper);
   if (const auto* j = std::get_if<joukowski>(&shape)) return make_joukowski(*j, lower, upper);
   return make_from_coordinates(std::get<coordinates>(shape), lower, upper);
 }

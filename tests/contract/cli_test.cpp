@@ -174,7 +174,7 @@ struct bad_case {
 TEST_F(Cli, BadInputIsOneLineNamingFieldAndRule) {
   const bad_case cases[] = {
       {"unknown airfoil type", R"({"airfoil": {"type": "naca6"}})",
-       "shearfoil: invalid case: /airfoil/type: must be one of naca4, joukowski, coordinates"},
+       "shearfoil: invalid case: /airfoil/type: must be one of naca4, naca5, joukowski, coordinates"},
       {"unknown onset type", R"({"onset": {"type": "vortex"}})",
        "shearfoil: invalid case: /onset/type: must be one of uniform, linear_shear, gaussian, wind_field"},
       {"odd panels", R"({"panels": 101})",
@@ -459,8 +459,18 @@ TEST_F(Cli, PolarPrintsASweepResultAndItsTable) {
   EXPECT_EQ(json::parse(r.out), j["table"]);
   r = solve(polar, "--csv");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, contract::table_to_csv(j["table"]));
-  EXPECT_THAT(r.out, StartsWith("alpha_deg,cl,cd,cm_le,cm_c4,converged,iterations,status,message\r\n-2,"));
+  EXPECT_EQ(r.out, contract::sweep_csv(j));
+  // XFOIL-like: a comment block saying what was solved, then symbols with
+  // units (ASCII), then the rows.
+  EXPECT_THAT(r.out, StartsWith("# shearfoil " + std::string(contract::version()) + " polar\r\n"
+                                "# airfoil: NACA 0012\r\n"
+                                "# panels: 100 (50 upper, 50 lower), control point 0.6\r\n"
+                                "# onset: uniform, speed 1\r\n"
+                                "# viscous: none"));
+  EXPECT_THAT(r.out, HasSubstr("\r\nalpha (deg),Cl,Cd,Cm_le,Cm_c/4,converged,iterations,status,message\r\n-2,"));
+  const std::string data = r.out.substr(r.out.find("alpha (deg)"));
+  const std::string plain = contract::table_to_csv(j["table"]);
+  EXPECT_EQ(data.substr(data.find("\r\n")), plain.substr(plain.find("\r\n")));  // the same rows
   // Cl at 0 deg of the symmetric section is zero to round-off in the table
   // (|Cl| < 1e-12) and printed as 0, not as -1.4e-15.
   ASSERT_LT(std::abs(rows[2][1].get<double>()), 1e-12);
@@ -553,6 +563,50 @@ TEST_F(Cli, WindfieldDocumentReproducesTheMicroburst) {
   json doc = {{"airfoil", {{"type", "joukowski"}}}, {"onset", json::parse(o.out)}};
   auto pc = contract::parse_case(doc);
   EXPECT_TRUE(pc.errors.empty()) << describe(pc.errors);
+}
+
+// `shearfoil windfield` defaults to m and m/s, the default of the API's
+// wind-field documents and of a case's onset.units; its CSV states the units
+// in a comment that the API honours, so the CSV needs no query to round-trip.
+TEST_F(Cli, WindfieldDefaultsToTheApiUnitsAndItsCsvSaysSo) {
+  auto r = run("windfield --nx 5 --nz 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_EQ(d["units"], (json{{"length", "m"}, {"speed", "m/s"}}));
+  EXPECT_NEAR(d["x0"].get<double>(), -6000 * 0.3048, 1e-9);  // the sample corridor, in m
+  auto c = run("windfield --csv --nx 5 --nz 3 --length ft --speed kt");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("# units: length ft, speed kt"), std::string::npos);
+  auto q = contract::windfield_from_csv(c.out, "", "", "");
+  ASSERT_TRUE(q.errors.empty()) << describe(q.errors);
+  EXPECT_EQ(q.normalized["units"], (json{{"length", "ft"}, {"speed", "kt"}}));
+  EXPECT_EQ(q.normalized["x0"], -6000.0);
+  auto h = run("windfield --help");
+  EXPECT_NE(h.out.find("(default m, as the API)"), std::string::npos) << h.out;
+}
+
+// A NACA 5-digit case from the command line is the solver's section of the
+// same digits (the contract decodes "23012" into L, P, Q, TT).
+TEST_F(Cli, Naca5CaseSolvesAsTheSolversSection) {
+  json doc = json::parse(R"({"airfoil": {"type": "naca5", "code": "23012"}, "alpha_deg": 4,
+                             "onset": {"type": "uniform", "speed": 1}})");
+  auto r = solve(doc);
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = parse_result(r);
+  solver::solve_case c;
+  solver::naca5 n;
+  c.shape = n;  // the defaults are 23012's digits: L 2, P 3, standard, 12 %
+  c.alpha_deg = 4;
+  const solver::solve_result direct = solver::solve(c);
+  EXPECT_EQ(j["cl"].get<double>(), direct.cl);
+  EXPECT_EQ(j["cm_c4"].get<double>(), direct.cm_c4);
+  auto s = solve(doc, "--shape-dat");
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_THAT(s.out, StartsWith("NACA 23012"));
+  doc["airfoil"]["code"] = "23212";
+  r = solve(doc);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("/airfoil/code: the third digit must be 0"));
 }
 
 TEST_F(Cli, WindfieldBadOptions) {

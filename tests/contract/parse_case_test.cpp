@@ -264,9 +264,40 @@ TEST(ParseCaseBadInput, Datum) {
                    "/datum", "without a draft");
 }
 
+// NACA 5-digit by code: the digits become the solver's section, and codes
+// that name no tabulated mean line are refused at /airfoil/code.
+TEST(ParseCase, Naca5CodesAndTheirErrors) {
+  json doc = minimal_case();
+  doc["airfoil"] = {{"type", "naca5"}, {"code", "23012"}};
+  auto p = parse_case(doc);
+  ASSERT_TRUE(p.value) << describe(p.errors);
+  const auto& n = std::get<solver::naca5>(p.value->shape);
+  EXPECT_EQ(n.design_lift, 2);
+  EXPECT_EQ(n.camber_position, 3);
+  EXPECT_FALSE(n.reflexed);
+  EXPECT_DOUBLE_EQ(n.thickness, 0.12);
+  EXPECT_EQ(p.normalized["airfoil"]["trailing_edge"], "standard_closed");
+  doc["airfoil"]["code"] = "23112";
+  p = parse_case(doc);
+  ASSERT_TRUE(p.value) << describe(p.errors);
+  EXPECT_TRUE(std::get<solver::naca5>(p.value->shape).reflexed);
+  doc["airfoil"]["code"] = "21112";
+  expect_one_error(parse_case(doc).errors, "/airfoil/code", "2 to 5 for the reflexed mean line");
+  doc["airfoil"]["code"] = "26012";
+  expect_one_error(parse_case(doc).errors, "/airfoil/code", "1 to 5 for the standard mean line");
+  doc["airfoil"]["code"] = "03012";
+  expect_one_error(parse_case(doc).errors, "/airfoil/code", "must be 1 to 9");
+  doc["airfoil"]["code"] = "23212";
+  expect_one_error(parse_case(doc).errors, "/airfoil/code", "0 (standard mean line) or 1 (reflexed)");
+  doc["airfoil"]["code"] = "23000";
+  expect_one_error(parse_case(doc).errors, "/airfoil/code", "must not be 00");
+  doc["airfoil"]["code"] = "2301";
+  expect_one_error(parse_case(doc).errors, "/airfoil/code", "");
+}
+
 TEST(ParseCaseBadInput, UnknownType) {
-  expect_one_error(errors_with({{"airfoil", {{"type", "naca5"}}}}), "/airfoil/type",
-                   "must be one of naca4, joukowski, coordinates");
+  expect_one_error(errors_with({{"airfoil", {{"type", "naca6"}}}}), "/airfoil/type",
+                   "must be one of naca4, naca5, joukowski, coordinates");
   expect_one_error(errors_with({{"onset", {{"type", "shear"}}}}), "/onset/type",
                    "must be one of uniform, linear_shear, gaussian");
   expect_one_error(errors_with({{"draft", {{"type", "tornado"}, {"speed", 1}}}}), "/draft/type",
@@ -384,7 +415,7 @@ TEST(ParseCaseBadInput, WrongTypes) {
   expect_one_error(errors_with({{"output", {{"field", 1}}}}), "/output/field", "must be true or false");
   expect_one_error(errors_with({{"output", true}}), "/output", "must be an object");
   expect_one_error(errors_with({{"airfoil", "naca0012"}}), "/airfoil",
-                   "must be an object with \"type\" one of naca4, joukowski, coordinates");
+                   "must be an object with \"type\" one of naca4, naca5, joukowski, coordinates");
   expect_one_error(errors_with({{"airfoil", {{"code", 2412}}}}), "/airfoil/code", "must be a string matching");
   expect_one_error(errors_with({{"airfoil", {{"code", "24120"}}}}), "/airfoil/code", "such as \"2412\"");
   expect_one_error(errors_with({{"reference", 5}}), "/reference",

@@ -231,7 +231,7 @@ TEST(RunCase, StationResultCarriesTheStationAndTheField) {
 TEST(RunCase, ConstantGriddedWindGivesTheUniformFlowAnswer) {
   const double V = 100, U = -10, W = -5;  // m/s: a headwind and a downdraft
   json doc = json::parse(R"({"airfoil": {"type": "joukowski"}, "alpha_deg": 3, "domain": {"grid": 21},
-    "onset": {"type": "wind_field", "airspeed": 100, "station": {"x": 50, "altitude": 100},
+    "onset": {"type": "wind_field", "airspeed": 100, "station": {"x": 50, "altitude": 100}, "extrapolation": "edge",
               "field": {"type": "grid", "x0": 0, "z0": 0, "dx": 100, "dz": 200, "nx": 2, "nz": 2}}})");
   doc["onset"]["field"]["u"] = {U, U, U, U};
   doc["onset"]["field"]["w"] = {W, W, W, W};
@@ -378,6 +378,38 @@ TEST(RunCase, FailedRowsAreNullNotNan) {
   EXPECT_FALSE(s.cl);
   expect_valid_result(s.result);
   EXPECT_TRUE(s.result["station"]["cl_prime"].is_null());
+}
+
+// In a sweep a row whose square leaves the grid fails with the reason, in
+// the case's units; the rows inside are solved. With "edge" every row is.
+TEST(RunCase, RowsWhoseSquareLeavesTheGridFailWithTheReason) {
+  json doc = json::parse(R"({"airfoil": {"type": "joukowski"}, "domain": {"grid": 21},
+    "onset": {"type": "wind_field", "units": {"length": "ft", "speed": "kt"},
+              "field": {"type": "grid", "x0": -2000, "z0": 0, "dx": 2000, "dz": 1000, "nx": 3, "nz": 2,
+                        "u": [10, 0, -10, 10, 0, -10], "w": [0, -2, 0, 0, -2, 0]}},
+    "sweep": {"type": "flight", "x": [0, 1900], "altitudes": [500], "compare_uniform": false}})");
+  run_outcome out = run_case(parsed(doc));
+  EXPECT_EQ(out.status, solve_status::ok) << out.message;
+  EXPECT_EQ(out.failed_rows, 1);
+  const json& t = out.result["table"];
+  EXPECT_EQ(t["rows"][0][col(t, "status")], "ok");
+  EXPECT_EQ(t["rows"][1][col(t, "status")], "bad_input");
+  EXPECT_THAT(t["rows"][1][col(t, "message")].get<std::string>(),
+              HasSubstr("(x = 1900 ft, altitude 500 ft, 250 ft each way at this attitude) reaches x = 2150 ft, "
+                        "outside the wind field's grid (x from -2000 ft to 2000 ft"));
+  // A polar at one station: the square turned by the attitude reaches further.
+  json polar = doc;
+  polar.erase("sweep");
+  polar["onset"]["station"] = {{"x", 1740}, {"altitude", 500}};
+  polar["sweep"] = {{"type", "polar"}, {"alpha_deg", {0, 4}}};
+  out = run_case(parsed(polar));
+  const json& pt = out.result["table"];
+  EXPECT_EQ(pt["rows"][0][col(pt, "status")], "ok");  // 1740 + 250 < 2000
+  EXPECT_EQ(pt["rows"][1][col(pt, "status")], "bad_input");  // 250 (cos 4 + sin 4) = 266.8 ft
+  EXPECT_THAT(pt["rows"][1][col(pt, "message")].get<std::string>(), HasSubstr("266.83 ft each way"));
+  doc["onset"]["extrapolation"] = "edge";
+  out = run_case(parsed(doc));
+  EXPECT_EQ(out.failed_rows, 0) << out.message;
 }
 
 TEST(RunCase, CancelStopsBetweenRows) {

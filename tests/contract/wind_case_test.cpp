@@ -250,6 +250,80 @@ TEST(WindCase, ErrorsNameTheField) {
                    "not allowed with a wind_field onset");
 }
 
+// A gridded field has no winds outside its grid: a station outside it is a
+// 422 at the station's pointer, in the case's units, unless extrapolation is
+// "edge"; the square below the ground likewise, for any field.
+TEST(WindCase, StationsOutsideTheGridOrSquaresBelowTheGroundAreRefused) {
+  // The grid of the sample in ft: x -6000..6000, altitude 0..2000.
+  json field = json::parse(R"({"type": "grid", "x0": -6000, "z0": 0, "dx": 6000, "dz": 2000, "nx": 3, "nz": 2,
+                              "u": [1, 2, 3, 4, 5, 6], "w": [0, 0, 0, 0, 0, 0]})");
+  json doc = wind_case();
+  doc["onset"]["field"] = field;
+  doc["onset"]["units"] = {{"length", "ft"}, {"speed", "kt"}};
+  doc["onset"]["station"] = {{"x", -60000}, {"altitude", 1000}};
+  expect_one_error(parse_case(doc).errors, "/onset/station/x",
+                   "x = -60000 ft is outside the wind field's grid (x from -6000 ft to 6000 ft)");
+  EXPECT_THAT(parse_case(doc).errors[0].message, HasSubstr("/onset/extrapolation"));
+  doc["onset"]["station"] = {{"x", 0}, {"altitude", 2500}};
+  expect_one_error(parse_case(doc).errors, "/onset/station/altitude",
+                   "altitude 2500 ft is outside the wind field's grid (altitude from 0 ft to 2000 ft)");
+  // Opting in holds the edge winds: the case parses.
+  doc["onset"]["extrapolation"] = "edge";
+  auto p = parse_case(doc);
+  ASSERT_TRUE(p.value) << describe(p.errors);
+  EXPECT_TRUE(p.wind->extrapolate);
+  doc["onset"].erase("extrapolation");
+  EXPECT_EQ(parse_case(wind_case()).normalized["onset"]["extrapolation"], "none");
+
+  // Inside, but the 50-chord square (250 ft each way with the 10 ft chord)
+  // reaches past the grid's end: 422 at /domain/size for a single station.
+  doc["onset"]["station"] = {{"x", 5900}, {"altitude", 1000}};
+  expect_one_error(parse_case(doc).errors, "/domain/size", "reaches x = 6150 ft, outside the wind field's grid");
+  doc["domain"] = {{"size", 10}};
+  EXPECT_TRUE(parse_case(doc).value) << describe(parse_case(doc).errors);
+  doc.erase("domain");
+
+  // Below the ground, in the case's units (ft), for the microburst too.
+  json low = wind_case();
+  low["onset"]["units"] = {{"length", "ft"}, {"speed", "kt"}};
+  low["onset"]["station"] = {{"altitude", 100}};
+  expect_one_error(parse_case(low).errors, "/onset/station/altitude",
+                   "the computational square reaches 150 ft below the ground at altitude 100 ft (its lower edge "
+                   "is 250 ft below the station");
+  low["onset"]["units"] = {{"length", "m"}, {"speed", "m/s"}};
+  low["onset"]["station"] = {{"altitude", 30}};
+  expect_one_error(parse_case(low).errors, "/onset/station/altitude",
+                   "reaches 46.2 m below the ground at altitude 30 m");
+
+  // A flight: each point of the path, at its pointer.
+  json flight = doc;
+  flight["onset"].erase("station");
+  flight["sweep"] = {{"type", "flight"}, {"x", {{"from", -5000}, {"to", 8000}, {"count", 5}}},
+                     {"altitudes", {500, 100, 2100}}};
+  auto e = parse_case(flight).errors;
+  ASSERT_EQ(e.size(), 3u) << describe(e);
+  EXPECT_EQ(e[0].pointer, "/sweep/altitudes/1");
+  EXPECT_THAT(e[0].message, HasSubstr("150 ft below the ground"));
+  EXPECT_EQ(e[1].pointer, "/sweep/altitudes/2");
+  EXPECT_THAT(e[1].message, HasSubstr("altitude 2100 ft is outside"));
+  EXPECT_EQ(e[2].pointer, "/sweep/x/to");
+  EXPECT_THAT(e[2].message, HasSubstr("x = 8000 ft is outside"));
+  flight["sweep"]["x"] = {-5000, 0, 7000};
+  flight["sweep"]["altitudes"] = {500};
+  expect_one_error(parse_case(flight).errors, "/sweep/x/2", "x = 7000 ft is outside");
+}
+
+TEST(WindCase, SolverMessagesBecomePointers) {
+  EXPECT_EQ(contract::pointer_message("domain.size: must be > 0"), "/domain/size: must be > 0");
+  EXPECT_EQ(contract::pointer_message("station: local wind gives alpha_deg: must be finite, |alpha| <= 90"),
+            "/onset/station: local wind gives /alpha_deg: must be finite, |alpha| <= 90");
+  EXPECT_EQ(contract::pointer_message("microburst.radius: must be > 0"), "/onset/field/radius: must be > 0");
+  EXPECT_EQ(contract::pointer_message("wind_field.dx: must be > 0"), "/onset/field: must be > 0");
+  EXPECT_EQ(contract::pointer_message("chord: must be > 0 (m)"), "/onset/chord: must be > 0 (m)");
+  EXPECT_EQ(contract::pointer_message("not converged after 100 iterations"), "not converged after 100 iterations");
+  EXPECT_EQ(contract::pointer_message(""), "");
+}
+
 TEST(Sweep, PolarAngles) {
   json doc = json::parse(R"({"airfoil": {"type": "naca4", "code": "0012"}, "onset": {"type": "uniform"}})");
   doc["sweep"] = json::parse(R"({"type": "polar", "alpha_deg": {"from": -4, "to": 12, "step": 1}})");

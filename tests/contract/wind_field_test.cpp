@@ -129,6 +129,48 @@ TEST(WindfieldCsv, GoodFileGivesTheSameDocumentAsJson) {
   EXPECT_EQ(p.normalized, parse_windfield(small_document()).normalized);
 }
 
+// A "# units:" comment (what `shearfoil windfield --csv` writes) states the
+// file's units: it applies when the request names none, agrees silently,
+// and a request naming another unit is refused at that unit's pointer.
+TEST(WindfieldCsv, AUnitsCommentIsHonouredOrContradictionRefused) {
+  const std::string body = "# units: length ft, speed kt; u along +x, w upward\n" + small_csv({0, 1, 2, 3, 4, 5});
+  const json expected = parse_windfield(small_document()).normalized;
+  auto p = windfield_from_csv(body, "", "", "small");
+  ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
+  EXPECT_EQ(p.normalized, expected);  // ft and kt, from the comment
+  p = windfield_from_csv(body, "ft", "kt", "small");
+  ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
+  EXPECT_EQ(p.normalized, expected);
+
+  p = windfield_from_csv(body, "m", "", "small");
+  ASSERT_EQ(p.errors.size(), 1u) << describe(p.errors);
+  EXPECT_EQ(p.errors[0].pointer, "/units/length");
+  EXPECT_THAT(p.errors[0].message, HasSubstr("length=m"));
+  EXPECT_THAT(p.errors[0].message, HasSubstr("says length ft"));
+  p = windfield_from_csv(body, "ft", "m/s", "small");
+  ASSERT_EQ(p.errors.size(), 1u) << describe(p.errors);
+  EXPECT_EQ(p.errors[0].pointer, "/units/speed");
+
+  // Case and spacing do not matter; only the units it names.
+  p = windfield_from_csv("#Units: Length ft\n" + small_csv({0, 1, 2, 3, 4, 5}), "", "", "");
+  ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
+  EXPECT_EQ(p.normalized["units"], (json{{"length", "ft"}, {"speed", "m/s"}}));
+
+  // Without a comment or parameters: m and m/s, the default of every document.
+  p = windfield_from_csv(small_csv({0, 1, 2, 3, 4, 5}), "", "", "");
+  ASSERT_TRUE(p.errors.empty()) << describe(p.errors);
+  EXPECT_EQ(p.normalized["units"], (json{{"length", "m"}, {"speed", "m/s"}}));
+
+  // A comment that names no known unit, or two comments, point at their line.
+  p = windfield_from_csv("# units: length furlongs\n" + small_csv({0, 1, 2, 3, 4, 5}), "", "", "");
+  ASSERT_EQ(p.errors.size(), 1u);
+  EXPECT_EQ(p.errors[0].pointer, "/csv/line/1");
+  EXPECT_THAT(p.errors[0].message, HasSubstr("furlongs"));
+  p = windfield_from_csv("# units: length ft\n# units: length m\n" + small_csv({0, 1, 2, 3, 4, 5}), "", "", "");
+  ASSERT_EQ(p.errors.size(), 1u);
+  EXPECT_EQ(p.errors[0].pointer, "/csv/line/2");
+}
+
 TEST(WindfieldCsv, RowsInAnyOrderAndColumnsInAnyOrder) {
   const auto reference = windfield_from_csv(small_csv({0, 1, 2, 3, 4, 5}), "ft", "kt", "small").normalized;
   auto permuted = windfield_from_csv(small_csv({5, 3, 1, 0, 4, 2}), "ft", "kt", "small");

@@ -488,10 +488,18 @@ TEST(Sweeps, APolarJobHasItsTableAndPlotAndMatchesSingleSolves) {
   ASSERT_TRUE(doc.error.empty()) << doc.error;
   int polylines = 0;
   for (auto& e : doc.elements) polylines += e.name == "polyline";
-  EXPECT_EQ(polylines, 2);  // Cl and Cm_le, one curve each
+  EXPECT_EQ(polylines, 3);  // Cl, Cm_le and Cm_c/4, one curve each
   EXPECT_NE(svg->body.find("\xCE\xB1 (deg)"), std::string::npos);
+  EXPECT_NE(svg->body.find(">Cm,c/4<"), std::string::npos);
   auto csv = parse_csv(c.Get(("/v1/jobs/" + id + "/table?format=csv").c_str())->body);
-  EXPECT_EQ(csv.size(), 8u);
+  std::vector<std::vector<std::string>> data;
+  for (auto& record : csv)
+    if (!record.empty() && !record[0].starts_with("#")) data.push_back(record);
+  EXPECT_GE(csv.size() - data.size(), 5u);  // the comment block
+  ASSERT_EQ(data.size(), 8u);
+  EXPECT_EQ(data[0][0], "alpha (deg)");
+  EXPECT_EQ(data[0][4], "Cm_c/4");
+  EXPECT_EQ(std::strtod(data[1][1].c_str(), nullptr), table["rows"][0][cl_col].get<double>());
 }
 
 TEST(Sweeps, CancelStopsALongFlightBetweenStationsAndKeepsItsRows) {
@@ -670,6 +678,41 @@ TEST(Sweeps, TheShippedSampleFieldUploadsAsCsvOrJsonAndFliesLikeTheInlineExample
   auto t2 = body_json(c.Get(("/v1/jobs/" + stored_id + "/table").c_str()));
   ASSERT_EQ(t1["rows"].size(), 84u);  // 21 stations x 4 altitudes
   EXPECT_EQ(t1["rows"], t2["rows"]);
+}
+
+// The shipped CSV says "# units: length ft, speed kt": with no query it is
+// stored in ft and kt, a query that agrees changes nothing, and one that
+// contradicts it is a 422 naming the parameter (nothing stored).
+TEST(WindFields, TheCsvUnitsCommentDecidesOrAContradictingQueryIsRefused) {
+  const fs::path root = SHEARFOIL_SOURCE_DIR;
+  std::ifstream in(root / "examples/fields/microburst-sample.csv", std::ios::binary);
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(csv.find("# units: length ft, speed kt"), std::string::npos);
+  test_server s([](service_config& c) { c.workers = 0; });
+  auto c = s.client();
+  auto plain = c.Post("/v1/windfields", csv, "text/csv");
+  ASSERT_TRUE(plain);
+  ASSERT_EQ(plain->status, 201) << plain->body;
+  EXPECT_EQ(body_json(plain)["units"], (json{{"length", "ft"}, {"speed", "kt"}}));
+  EXPECT_DOUBLE_EQ(body_json(plain)["x0"].get<double>(), -6000.0);
+  auto agreeing = c.Post("/v1/windfields?length=ft&speed=kt", csv, "text/csv");
+  ASSERT_TRUE(agreeing);
+  ASSERT_EQ(agreeing->status, 201) << agreeing->body;
+  EXPECT_EQ(body_json(agreeing)["units"], body_json(plain)["units"]);
+  auto wrong = c.Post("/v1/windfields?length=m", csv, "text/csv");
+  ASSERT_TRUE(wrong);
+  ASSERT_EQ(wrong->status, 422) << wrong->body;
+  EXPECT_EQ(wrong->get_header_value("Content-Type"), "application/problem+json");
+  auto problem = body_json(wrong);
+  ASSERT_EQ(problem["errors"].size(), 1u) << wrong->body;
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/units/length");
+  EXPECT_NE(problem["errors"][0]["message"].get<std::string>().find("says length ft"), std::string::npos);
+  wrong = c.Post("/v1/windfields?speed=m/s", csv, "text/csv");
+  ASSERT_TRUE(wrong);
+  ASSERT_EQ(wrong->status, 422) << wrong->body;
+  EXPECT_EQ(body_json(wrong)["errors"][0]["pointer"], "/units/speed");
+  auto list = body_json(c.Get("/v1/windfields"));
+  EXPECT_EQ(list["items"].size(), 2u);  // the two refused uploads stored nothing
 }
 
 // ------------------------------------------------------------------ upgrade

@@ -14,4 +14,5 @@ shearfoil_add_test(solver_flight_test SOURCES test_flight.cpp LIBS shearfoil_sol
 shearfoil_add_test(solver_station_rotational_test SOURCES test_station_rotational.cpp LIBS shearfoil_solver)
 shearfoil_add_test(solver_boundary_layer_test SOURCES test_boundary_layer.cpp LIBS shearfoil_solver)
 shearfoil_add_test(solver_viscous_xfoil_test SOURCES test_viscous_xfoil.cpp LIBS shearfoil_solver shearfoil_xfoil_peer)
+shearfoil_add_test(solver_naca5_test SOURCES test_naca5.cpp LIBS shearfoil_solver shearfoil_xfoil_peer)
 shearfoil_add_test(solver_viscous_test SOURCES test_viscous.cpp LIBS shearfoil_solver)

@@ -59,7 +59,21 @@ struct coordinates {
   std::vector<vec2> points;
 };
 
-using airfoil = std::variant<naca4, joukowski, coordinates>;
+// NACA 5-digit section "LPQTT" (Abbott & von Doenhoff 1959, sec. 6.6):
+// design lift coefficient 3L/20, maximum camber near x = P/20, Q = 0 for the
+// standard mean line, 1 for the reflexed one, thickness TT/100 with the
+// 4-digit thickness distribution (and its trailing-edge choice). The standard
+// family is P = 1..5 ("210" to "250"), the reflexed P = 2..5 ("221" to
+// "251"), both for any L = 1..9 (the mean line scales with the design lift).
+struct naca5 {
+  int design_lift = 2;      // L: design Cl = 0.15 L
+  int camber_position = 3;  // P: maximum camber near x = 0.05 P
+  bool reflexed = false;    // Q = 1
+  double thickness = 0.12;  // t, fraction of chord
+  naca_trailing_edge trailing_edge = naca_trailing_edge::standard_closed;
+};
+
+using airfoil = std::variant<naca4, joukowski, coordinates, naca5>;
 
 // Panels on each surface; their sum is the panel count N (even in the seed's
 // default of N/2 each, but any split such as 29 upper / 19 lower is allowed).

@@ -127,6 +127,8 @@ enum class station_model {
   linear_center,   // linear_center_case: the centre's wind and shear
 };
 
+struct crossing_row;
+
 struct crossing_options {
   // Airfoil, panels, iteration and reference controls; alpha_deg is the
   // attitude. Its onset and draft are ignored. grid_domain is the
@@ -153,6 +155,11 @@ struct crossing_options {
   std::function<void(int, double)> iteration;
   // Checked between stations; the remaining rows are marked canceled.
   const std::atomic<bool>* cancel = nullptr;
+  // Asked before each row is solved (its station, x, altitude in m and its
+  // attitude set): a non-empty reason fails the row with bad_input and that
+  // message, unsolved. The caller's own rules, in the caller's words and
+  // units (the contract refuses squares that leave a gridded field).
+  std::function<std::string(const crossing_row&)> row_check;
 };
 
 struct crossing_row {

@@ -1,4 +1,4 @@
-// Geometry stage: airfoil shapes (NACA 4-digit, Joukowski, user coordinates),
+// Geometry stage: airfoil shapes (NACA 4- and 5-digit, Joukowski, user coordinates),
 // their paneling, and the zero-lift angle.
 //
 // Panel order follows program AIRFOIL (BDYCORD): node 0 is the trailing edge,
@@ -55,6 +55,19 @@ double naca4_thickness(const naca4& n, double x);            // half thickness y
 double naca4_camber(const naca4& n, double x);               // y_c(x)
 double naca4_camber_slope(const naca4& n, double x);         // dy_c/dx
 double naca4_zero_lift_angle(const naca4& n);                // closed form (ZLANGL)
+
+// NACA 5-digit pieces, exposed for tests: the mean line's constants (m, k1
+// and k2/k1, the last 0 for the standard line), y_c and its slope, and the
+// thin-airfoil zero-lift angle of the mean line (radians). naca5_mean_line
+// returns "" or the reason the digits name no tabulated mean line.
+struct naca5_constants {
+  double m = 0.0, k1 = 0.0, k2_over_k1 = 0.0;
+};
+std::string naca5_mean_line(const naca5& n, naca5_constants& out);
+double naca5_camber(const naca5& n, double x);
+double naca5_camber_slope(const naca5& n, double x);
+double naca5_zero_lift_angle(const naca5& n);
+double naca5_thickness(const naca5& n, double x);  // the 4-digit half thickness
 
 // Thin-airfoil zero-lift angle of a mean line given as (x, y_c) samples with x
 // increasing from 0 to 1: alpha_L0 = -(1/pi) int_0^pi y_c'(x) (cos t - 1) dt,
