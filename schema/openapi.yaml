@@ -385,7 +385,12 @@ paths:
         (a header line of the column names, then one line per row; RFC 4180 quoting, CRLF
         line ends, null as an empty field, numbers in shortest round-trip form) served as an
         attachment `job-{id}.csv`. Polar columns: alpha_deg, cl, cd, cm_le, cm_c4,
-        converged, iterations, status, message. Flight columns: altitude, station, x,
+        converged, iterations, status, message. A polar's CSV reads like XFOIL's polar
+        files: first a block of `#` comment lines (shearfoil version, airfoil, panels,
+        onset, draft, viscous settings, the axes of the coefficients), then a header of
+        symbols with units in ASCII (`alpha (deg)`, `Cl`, `Cd`, `Cm_le`, `Cm_c/4`,
+        `Cl' (V_air)`, `q (V_air)`, `theta (deg)`, converged, iterations, status,
+        message). A flight's CSV header is the column names. Flight columns: altitude, station, x,
         wind_u, wind_w, local_speed, flow_angle_deg, cl_prime, cm_le_prime, cm_c4_prime
         (referenced to V_air), cl, cd, cm_le, cm_c4 (to the local speed), converged, status,
         message and, with compare_uniform, cl_prime_uniform, cm_le_prime_uniform,
@@ -425,7 +430,7 @@ paths:
         (referenced to V_air) against x, one solid curve per altitude, dashed curves for the
         uniform-centre-wind comparison when the sweep has it (`<g class="series">` /
         `<g class="series dashed">` groups, one polyline per unbroken run; a failed
-        station breaks its curve). Polar: Cl and Cm_le against alpha. Same 404/409 rules
+        station breaks its curve). Polar: Cl, and Cm_le beside Cm_c/4, against alpha. Same 404/409 rules
         as /table.
       operationId: getSweepPlot
       responses:
@@ -436,6 +441,61 @@ paths:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/NotReady'}
+  /v1/plots/cp.svg:
+    get:
+      tags: [jobs]
+      summary: Several single cases' surface Cp in one SVG
+      description: |
+        The Cp of each listed job against x/c (Cp axis reversed, suction up), one colour
+        per job, upper surfaces solid and lower surfaces dashed; the legend names each job
+        by its one-line description ("job 3: NACA 2412 · uniform · α 4°"), so uniform and
+        sheared flow can be compared in one picture. Every error names the `jobs`
+        parameter (`errors[0].parameter`): 400 when it is missing, malformed, repeats an
+        id or lists more than 8 jobs; 404 when a job does not exist; 409 when a job has
+        not succeeded (Retry-After while it is queued or running); 422 when a job is a
+        sweep (its plot is /v1/jobs/{id}/plot.svg, polars overlay at /v1/plots/polar.svg).
+      operationId: getCpOverlay
+      parameters:
+        - $ref: '#/components/parameters/OverlayJobs'
+      responses:
+        '200':
+          description: The plot.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadParameter'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
+        '422':
+          description: A listed job is not a single case.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+  /v1/plots/polar.svg:
+    get:
+      tags: [jobs]
+      summary: Several polar sweeps in one SVG
+      description: |
+        Cl against alpha, and Cm_c/4 (solid) with Cm_le (dashed), one colour per job,
+        the legend naming each job by its description. Errors as /v1/plots/cp.svg; 422
+        when a job is a single case or a flight.
+      operationId: getPolarOverlay
+      parameters:
+        - $ref: '#/components/parameters/OverlayJobs'
+      responses:
+        '200':
+          description: The plot.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadParameter'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
+        '422':
+          description: A listed job is not a polar sweep.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
   /v1/windfields:
     post:
       tags: [windfields]
@@ -452,8 +512,12 @@ paths:
         `text/csv` (or `application/csv`): a header naming the columns x, z, u, w (any
         order, any case), then one line per node in any order; lines starting with `#`
         are comments. The grid is inferred from the distinct x and z values, which must be
-        equally spaced, with every node exactly once. Units and name come from the query
-        (`?length=ft&speed=kt&name=...`).
+        equally spaced, with every node exactly once. Units: a comment line
+        `# units: length ft, speed kt` (what `shearfoil windfield --csv` writes) states the
+        file's units; the query's `length` and `speed` may repeat them, and a query unit
+        that contradicts the comment is a 422 at /units/length or /units/speed. Without
+        either the units are m and m/s, the default of every wind-field document and of a
+        case's onset.units. The name comes from the query (`?name=...`).
 
         Limits: 2 <= nx, nz; nx*nz <= 250000; dx, dz > 0; every value finite; the body at
         most 16 MiB (16777216 bytes; this limit is separate from --max-body, which applies
@@ -461,8 +525,8 @@ paths:
       operationId: postWindField
       security: [{}, {bearer: []}]
       parameters:
-        - {name: length, in: query, description: 'CSV only: the unit of x and z.', schema: {type: string, enum: [m, ft], default: m}}
-        - {name: speed, in: query, description: 'CSV only: the unit of u and w.', schema: {type: string, enum: [m/s, ft/s, kt], default: m/s}}
+        - {name: length, in: query, description: 'CSV only: the unit of x and z (default: the file''s units comment, else m).', schema: {type: string, enum: [m, ft]}}
+        - {name: speed, in: query, description: 'CSV only: the unit of u and w (default: the file''s units comment, else m/s).', schema: {type: string, enum: [m/s, ft/s, kt]}}
         - {name: name, in: query, description: 'CSV only: a name for the field.', schema: {type: string}}
       requestBody:
         required: true
@@ -669,6 +733,13 @@ components:
       scheme: bearer
       description: Required on POST and DELETE when the server has an API token.
   parameters:
+    OverlayJobs:
+      name: jobs
+      in: query
+      required: true
+      description: 1 to 8 distinct job ids, comma-separated (`1,2,3`).
+      schema: {type: string, pattern: '^[1-9][0-9]*(,[1-9][0-9]*){0,7}$'}
+      example: '1,2'
     JobId:
       name: id
       in: path

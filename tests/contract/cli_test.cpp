@@ -609,6 +609,17 @@ TEST_F(Cli, Naca5CaseSolvesAsTheSolversSection) {
   EXPECT_THAT(r.err, HasSubstr("/airfoil/code: the third digit must be 0"));
 }
 
+// The CLI says the same in one line: the case's units and the pointer.
+TEST_F(Cli, AStationBelowTheGroundIsOneLineInTheCaseUnits) {
+  json doc = json::parse(R"({"airfoil": {"type": "joukowski"}, "onset": {"type": "wind_field",
+    "units": {"length": "ft", "speed": "kt"}, "station": {"altitude": 100}}})");
+  auto r = solve(doc);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "shearfoil: invalid case: /onset/station/altitude: the computational square reaches 150 ft "
+                   "below the ground at altitude 100 ft (its lower edge is 250 ft below the station: domain.size "
+                   "50 chords of 10 ft); fly higher or use a smaller domain.size\n");
+}
+
 TEST_F(Cli, WindfieldBadOptions) {
   for (const char* args : {"windfield --nx 1", "windfield --nx 600 --nz 600", "windfield --length km",
                            "windfield --speed mph", "windfield --radius -1", "windfield --x-min 5 --x-max 1",

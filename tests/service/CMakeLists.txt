@@ -72,3 +72,9 @@ foreach(t hostile_connections_test hostile_jobs_test hostile_requests_test)
   target_compile_definitions(service_${t} PRIVATE ${_service_test_defs})
   add_dependencies(service_${t} shearfoil)
 endforeach()
+
+# Every shell block of README.md, run against the built executable and a
+# real server on a free 127.0.0.1 port (see the script for what it skips).
+add_test(NAME readme_commands
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py" "$<TARGET_FILE:shearfoil>" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 1800 LABELS service)

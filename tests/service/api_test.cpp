@@ -100,7 +100,7 @@ TEST(Api, SchemasAndOpenApiDocument) {
                            "/v1/jobs/{id}/cp:", "/v1/jobs/{id}/cp.svg:", "/v1/jobs/{id}/shape.dat:", "/v1/jobs/{id}/cancel:",
                            "/v1/schema/case:", "/v1/schema/result:", "/v1/openapi.yaml:", "/healthz:",
                            "/readyz:", "/metrics:", "  /:", "/v1/jobs/{id}/table:", "/v1/jobs/{id}/plot.svg:",
-                           "/v1/windfields:", "/v1/windfields/{id}:"})
+                           "/v1/windfields:", "/v1/windfields/{id}:", "/v1/plots/cp.svg:", "/v1/plots/polar.svg:"})
     EXPECT_NE(o->body.find(path), std::string::npos) << path;
 }
 

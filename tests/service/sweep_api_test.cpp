@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "service_test_support.hpp"
 #include "xml_check.hpp"
@@ -713,6 +714,170 @@ TEST(WindFields, TheCsvUnitsCommentDecidesOrAContradictingQueryIsRefused) {
   EXPECT_EQ(body_json(wrong)["errors"][0]["pointer"], "/units/speed");
   auto list = body_json(c.Get("/v1/windfields"));
   EXPECT_EQ(list["items"].size(), 2u);  // the two refused uploads stored nothing
+}
+
+// The case through the API: the shipped sample (49 x 17 nodes, ft)
+// stored, a station at x = -60000 ft is a 422 at submission in ft with a
+// pointer; "edge" lets it run; a flight whose end leaves the grid names it.
+TEST(WindFields, StationsOutsideAStoredGridAre422InTheCaseUnits) {
+  const fs::path root = SHEARFOIL_SOURCE_DIR;
+  std::ifstream in(root / "examples/fields/microburst-sample.csv", std::ios::binary);
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  test_server s([](service_config& c) { c.workers = 1; });
+  auto c = s.client();
+  auto stored_field = c.Post("/v1/windfields", csv, "text/csv");
+  ASSERT_TRUE(stored_field);
+  ASSERT_EQ(stored_field->status, 201) << stored_field->body;
+  json station = {{"airfoil", {{"type", "naca4"}, {"code", "0012"}}},
+                  {"panels", 40},
+                  {"domain", {{"grid", 21}}},
+                  {"onset", {{"type", "wind_field"}, {"field", stored(body_json(stored_field)["id"])},
+                             {"units", {{"length", "ft"}, {"speed", "kt"}}},
+                             {"station", {{"x", -60000}, {"altitude", 1000}}}}}};
+  auto r = post_json(c, "/v1/jobs", station);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 422) << r->body;
+  json problem = body_json(r);
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/onset/station/x");
+  EXPECT_NE(problem["errors"][0]["message"].get<std::string>().find(
+                "x = -60000 ft is outside the wind field's grid (x from -6000 ft to 6000 ft)"),
+            std::string::npos)
+      << r->body;
+  station["onset"]["extrapolation"] = "edge";
+  const std::string held = submit(c, station);
+  EXPECT_EQ(wait_terminal(c, held)["status"], "succeeded");
+
+  station["onset"]["extrapolation"] = "none";
+  station["onset"]["station"] = {{"x", 0}, {"altitude", 100}};
+  r = post_json(c, "/v1/jobs", station);
+  ASSERT_EQ(r->status, 422) << r->body;
+  problem = body_json(r);
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/onset/station/altitude");
+  EXPECT_NE(problem["errors"][0]["message"].get<std::string>().find("reaches 150 ft below the ground"),
+            std::string::npos)
+      << r->body;
+}
+
+// ------------------------------------------------------------------ overlays
+
+// The polylines of each <g class="series"> of an SVG, by its data-label.
+std::map<std::string, std::vector<std::vector<std::pair<double, double>>>> series_of(const std::string& svg) {
+  std::map<std::string, std::vector<std::vector<std::pair<double, double>>>> out;
+  auto doc = parse_xml(svg);
+  EXPECT_TRUE(doc.error.empty()) << doc.error;
+  std::string current;
+  for (auto& e : doc.elements) {
+    if (e.name == "g" && e.attributes.count("data-label")) current = e.attributes["data-label"];
+    if (e.name != "polyline" || current.empty()) continue;
+    std::vector<std::pair<double, double>> pts;
+    std::istringstream in(e.attributes["points"]);
+    std::string xy;
+    while (in >> xy) {
+      const auto comma = xy.find(',');
+      pts.push_back({std::stod(xy.substr(0, comma)), std::stod(xy.substr(comma + 1))});
+    }
+    out[current].push_back(std::move(pts));
+  }
+  return out;
+}
+
+// Two single cases (uniform and sheared) in one Cp plot, two polars in one
+// polar plot: every curve has one point per control point or angle, the Cp
+// axis is reversed (the suction peak is the highest point), and the legend
+// names each job by its description.
+TEST(Overlays, CpAndPolarOverlaysDrawEveryJobWithItsDescription) {
+  test_server s([](service_config& c) { c.workers = 2; });
+  auto c = s.client();
+  json sheared = uniform_case(4.0, 80);
+  sheared["onset"] = {{"type", "linear_shear"}, {"speed", 1}, {"shear", 0.3}};
+  const std::string a = submit(c, uniform_case(4.0, 80)), b = submit(c, sheared);
+  json polar = uniform_case(0.0, 60);
+  polar["sweep"] = {{"type", "polar"}, {"alpha_deg", {{"from", -2}, {"to", 6}, {"step", 2}}}};
+  json polar2 = polar;
+  polar2["onset"] = sheared["onset"];
+  const std::string p = submit(c, polar), q = submit(c, polar2);
+  for (const auto& id : {a, b, p, q}) ASSERT_EQ(wait_terminal(c, id)["status"], "succeeded") << id;
+
+  auto r = c.Get(("/v1/plots/cp.svg?jobs=" + a + "," + b).c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 300);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/svg+xml");
+  const auto curves = series_of(r->body);
+  EXPECT_EQ(curves.size(), 4u);  // upper and lower of each job
+  for (const auto& id : {a, b}) {
+    const json job = body_json(c.Get(("/v1/jobs/" + id).c_str()));
+    const std::string label = "job " + id + ": " + job["description"].get<std::string>();
+    EXPECT_NE(r->body.find(">" + label + "<"), std::string::npos) << label;  // the legend
+    const json result = body_json(c.Get(("/v1/jobs/" + id + "/result").c_str()));
+    const json& upper = result["surface"]["upper"];
+    ASSERT_EQ(curves.count(label + " upper"), 1u) << label;
+    const auto& line = curves.at(label + " upper").at(0);
+    ASSERT_EQ(line.size(), upper["x"].size());
+    // Suction up: the most negative Cp is drawn highest (smallest SVG y).
+    std::size_t peak = 0, top = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (upper["cp"][i].get<double>() < upper["cp"][peak].get<double>()) peak = i;
+      if (line[i].second < line[top].second) top = i;
+    }
+    EXPECT_EQ(top, peak) << label;
+  }
+  EXPECT_NE(body_json(c.Get(("/v1/jobs/" + b).c_str()))["description"].get<std::string>().find("linear shear"),
+            std::string::npos);
+
+  r = c.Get(("/v1/plots/polar.svg?jobs=" + p + "," + q).c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 300);
+  const auto polars = series_of(r->body);
+  EXPECT_EQ(polars.size(), 6u);  // Cl, Cm_c/4, Cm_le of each
+  for (const auto& id : {p, q}) {
+    const std::string label = "job " + id + ": " + body_json(c.Get(("/v1/jobs/" + id).c_str()))["description"].get<std::string>();
+    ASSERT_EQ(polars.count(label + " Cl"), 1u) << label;
+    EXPECT_EQ(polars.at(label + " Cl").at(0).size(), 5u);
+    EXPECT_EQ(polars.count(label + " Cm,c/4"), 1u);
+    EXPECT_NE(r->body.find(">" + label + "<"), std::string::npos);
+  }
+}
+
+// Every refusal is problem+json naming the parameter.
+TEST(Overlays, BadJobListsAreRefusedNamingTheParameter) {
+  test_server s([](service_config& c) { c.workers = 1; });
+  auto c = s.client();
+  const std::string single = submit(c, uniform_case(2.0, 40));
+  json polar = uniform_case(0.0, 40);
+  polar["sweep"] = {{"type", "polar"}, {"alpha_deg", {0, 2}}};
+  const std::string sweep = submit(c, polar);
+  ASSERT_EQ(wait_terminal(c, single)["status"], "succeeded");
+  ASSERT_EQ(wait_terminal(c, sweep)["status"], "succeeded");
+  auto expect = [&](const std::string& path, int status, const std::string& words) {
+    auto r = c.Get(path.c_str());
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, status) << path << ": " << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << path;
+    const json p = body_json(r);
+    ASSERT_TRUE(p["errors"].is_array()) << r->body;
+    EXPECT_EQ(p["errors"][0]["parameter"], "jobs") << path;
+    EXPECT_NE(p["detail"].get<std::string>().find(words), std::string::npos) << path << ": " << p["detail"];
+  };
+  expect("/v1/plots/cp.svg", 400, "is required");
+  expect("/v1/plots/cp.svg?jobs=", 400, "is required");
+  expect("/v1/plots/cp.svg?jobs=1,x", 400, "'x' is not one");
+  expect("/v1/plots/cp.svg?jobs=01", 400, "'01' is not one");
+  expect("/v1/plots/cp.svg?jobs=" + single + "," + single, 400, "twice");
+  expect("/v1/plots/cp.svg?jobs=1,2,3,4,5,6,7,8,9", 400, "at most 8");
+  expect("/v1/plots/cp.svg?jobs=" + single + ",987654", 404, "there is no job 987654");
+  expect("/v1/plots/cp.svg?jobs=" + sweep, 422, "is a polar sweep");
+  expect("/v1/plots/polar.svg?jobs=" + single, 422, "is a single case");
+  expect("/v1/plots/polar.svg?jobs=" + sweep + ",987654", 404, "there is no job 987654");
+  // Not finished: a server without workers keeps the job queued.
+  test_server idle([](service_config& c) { c.workers = 0; });
+  auto ic = idle.client();
+  const std::string queued = submit(ic, uniform_case(2.0, 40));
+  auto r = ic.Get(("/v1/plots/cp.svg?jobs=" + queued).c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409);
+  EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+  EXPECT_EQ(body_json(r)["errors"][0]["parameter"], "jobs");
+  EXPECT_EQ(body_json(r)["job_status"], "queued");
 }
 
 // ------------------------------------------------------------------ upgrade

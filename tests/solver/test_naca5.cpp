@@ -111,7 +111,9 @@ TEST(Naca5, TabulatedLinesGiveTheirDesignLiftAndReflexedLinesNoMoment) {
     const double cm_c4 = std::numbers::pi / 4 * (fourier(a, 2) - fourier(a, 1));
     std::printf("%s: ideal Cl %.4f (design %.2f), thin-airfoil Cm_c/4 %+.5f\n", code.c_str(), ideal, design, cm_c4);
     EXPECT_NEAR(ideal, design, 0.03 * design) << code;
-    if (a.reflexed) EXPECT_LT(std::abs(cm_c4), 0.0015 * a.design_lift / 2) << code;
+    if (a.reflexed) {
+      EXPECT_LT(std::abs(cm_c4), 0.0015 * a.design_lift / 2) << code;
+    }
   }
   EXPECT_NEAR(std::numbers::pi / 4 * (fourier(naca5_of("23012"), 2) - fourier(naca5_of("23012"), 1)), -0.0128,
               0.0005);
