@@ -30,8 +30,8 @@ namespace {
 // As many curves as the plot palette tells apart.
 constexpr std::size_t max_overlay_jobs = 8;
 
-void parameter_problem(Response& res, int status, const char* slug, const char* title, const std::string& message,
-                       nlohmann::json extra = nlohmann::json::object()) {
+void parameter_problem(Response& res, int status, const char* slug, const char* title,
+                       const std::string& message, nlohmann::json extra = nlohmann::json::object()) {
   extra["errors"] = {{{"parameter", "jobs"}, {"message", message}}};
   write_problem(res, {status, slug, title, "jobs: " + message, std::move(extra)});
 }
@@ -40,8 +40,9 @@ void parameter_problem(Response& res, int status, const char* slug, const char* 
 std::optional<std::vector<std::int64_t>> overlay_ids(const httplib::Request& req, Response& res) {
   const std::string text = req.has_param("jobs") ? req.get_param_value("jobs") : std::string();
   if (text.empty()) {
-    bad_parameter(res, "jobs", "is required: a comma-separated list of 1 to " + std::to_string(max_overlay_jobs) +
-                                   " job ids, e.g. ?jobs=1,2");
+    bad_parameter(res, "jobs",
+                  "is required: a comma-separated list of 1 to " + std::to_string(max_overlay_jobs) +
+                      " job ids, e.g. ?jobs=1,2");
     return std::nullopt;
   }
   std::vector<std::int64_t> ids;
@@ -52,7 +53,8 @@ std::optional<std::vector<std::int64_t>> overlay_ids(const httplib::Request& req
     const std::string part = text.substr(start, comma - start);
     auto v = to_integer(part);
     if (!v || *v < 1 || std::to_string(*v) != part) {
-      bad_parameter(res, "jobs", "must list job ids separated by commas; '" + part.substr(0, 40) + "' is not one");
+      bad_parameter(res, "jobs",
+                    "must list job ids separated by commas; '" + part.substr(0, 40) + "' is not one");
       return std::nullopt;
     }
     for (auto seen : ids)
@@ -79,32 +81,36 @@ struct overlay_job {
 // Each job's finished result, when every one is of `kind` ("single" or
 // "polar"); nullopt after answering 404, 409, 422 or 500.
 std::optional<std::vector<overlay_job>> overlay_jobs(const api_context& c, Response& res,
-                                                     const std::vector<std::int64_t>& ids, const std::string& kind) {
+                                                     const std::vector<std::int64_t>& ids,
+                                                     const std::string& kind) {
   std::vector<overlay_job> out;
   for (auto id : ids) {
     const std::string name = "job " + std::to_string(id);
     auto record = c.store.get(id, true);
     if (!record) {
-      parameter_problem(res, 404, "job-not-found", "Job not found", "there is no " + name, {{"job", std::to_string(id)}});
+      parameter_problem(res, 404, "job-not-found", "Job not found", "there is no " + name,
+                        {{"job", std::to_string(id)}});
       return std::nullopt;
     }
     const std::string job_kind = kind_of(*record);
     const bool fits = kind == "single" ? !is_sweep_kind(job_kind) : job_kind == kind;
     if (!fits) {
-      parameter_problem(res, 422, "wrong-job-kind", "Job cannot be plotted here",
-                        name + " is a " + job_kind + (job_kind == "single" ? " case" : " sweep") + "; this overlay takes " +
-                            (kind == "single" ? "single cases (sweeps: /v1/plots/polar.svg)" : "polar sweeps"),
-                        {{"job", std::to_string(id)}, {"kind", job_kind}});
+      parameter_problem(
+          res, 422, "wrong-job-kind", "Job cannot be plotted here",
+          name + " is a " + job_kind + (job_kind == "single" ? " case" : " sweep") + "; this overlay takes " +
+              (kind == "single" ? "single cases (sweeps: /v1/plots/polar.svg)" : "polar sweeps"),
+          {{"job", std::to_string(id)}, {"kind", job_kind}});
       return std::nullopt;
     }
     std::optional<std::string> text;
     if (record->status == job_status::succeeded) text = c.store.result(id);
     if (!text) {
       if (!is_terminal(record->status)) res.set_header("Retry-After", "1");
-      parameter_problem(res, 409, "result-not-ready", "Result not available",
-                        name + " is " + to_string(record->status) +
-                            (is_terminal(record->status) ? " and has no result to plot" : "; its result is not ready"),
-                        {{"job", std::to_string(id)}, {"job_status", to_string(record->status)}});
+      parameter_problem(
+          res, 409, "result-not-ready", "Result not available",
+          name + " is " + to_string(record->status) +
+              (is_terminal(record->status) ? " and has no result to plot" : "; its result is not ready"),
+          {{"job", std::to_string(id)}, {"job_status", to_string(record->status)}});
       return std::nullopt;
     }
     overlay_job j;
@@ -166,8 +172,9 @@ std::vector<double> table_column(const nlohmann::json& table, const char* name) 
     if (cols[i] == name) index = i;
   if (index == cols.size()) return out;
   for (const auto& row : table.value("rows", nlohmann::json::array()))
-    out.push_back(row.is_array() && index < row.size() && row[index].is_number() ? row[index].get<double>()
-                                                                                 : std::numeric_limits<double>::quiet_NaN());
+    out.push_back(row.is_array() && index < row.size() && row[index].is_number()
+                      ? row[index].get<double>()
+                      : std::numeric_limits<double>::quiet_NaN());
   return out;
 }
 
@@ -188,8 +195,9 @@ void get_polar_overlay(const route_call& call) {
     const auto a = table_column(table, "alpha_deg"), cl = table_column(table, "cl");
     const auto cm4 = table_column(table, "cm_c4"), cm = table_column(table, "cm_le");
     if (a.empty() || cl.empty() || cm4.empty() || cm.empty()) {
-      write_problem(res, {500, "result-without-table", "Result cannot be plotted",
-                          "the stored result of job " + std::to_string(j.id) + " lacks alpha_deg, cl, cm_le or cm_c4"});
+      write_problem(
+          res, {500, "result-without-table", "Result cannot be plotted",
+                "the stored result of job " + std::to_string(j.id) + " lacks alpha_deg, cl, cm_le or cm_c4"});
       return;
     }
     const int colour = static_cast<int>(k);

@@ -40,12 +40,11 @@ naca5 naca5_of(const std::string& code) {
 std::vector<vec2> xfoil_naca(const std::string& code) {
   const std::string exe = shearfoil::test::xfoil_executable();
   if (exe.empty()) throw std::runtime_error("xfoil not found");
-  const fs::path dir = fs::temp_directory_path() / ("shearfoil-naca5-" + std::to_string(::getpid()) + "-" + code);
+  const fs::path dir =
+      fs::temp_directory_path() / ("shearfoil-naca5-" + std::to_string(::getpid()) + "-" + code);
   fs::create_directories(dir);
   const std::string script = "NACA " + code + "\nSAVE naca.dat\n\nQUIT\n";
-  {
-    std::ofstream(dir / "in.txt") << script;
-  }
+  { std::ofstream(dir / "in.txt") << script; }
   const std::string cmd = "cd '" + dir.string() + "' && '" + exe + "' < in.txt > out.txt 2>&1";
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("xfoil failed");
   std::ifstream in(dir / "naca.dat");
@@ -78,10 +77,12 @@ TEST(Naca5, MeanLineAndThicknessEqualXfoilsCoordinates) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p[i].x < 1e-4) continue;
       const double side = i <= le ? 1.0 : -1.0;
-      worst = std::max(worst, std::abs(p[i].y - (naca5_camber(a, p[i].x) + side * naca5_thickness(a, p[i].x))));
+      worst =
+          std::max(worst, std::abs(p[i].y - (naca5_camber(a, p[i].x) + side * naca5_thickness(a, p[i].x))));
       ++compared;
     }
-    std::printf("%s: %d of %zu XFOIL points, max |y - (y_c +- y_t)| %.2e\n", code.c_str(), compared, p.size(), worst);
+    std::printf("%s: %d of %zu XFOIL points, max |y - (y_c +- y_t)| %.2e\n", code.c_str(), compared, p.size(),
+                worst);
     EXPECT_GT(compared, 150) << code;
     EXPECT_LT(worst, 1e-6) << code;
   }
@@ -104,12 +105,13 @@ TEST(Naca5, TabulatedLinesGiveTheirDesignLiftAndReflexedLinesNoMoment) {
     }
     return 2.0 / k * sum;  // (2/pi) int_0^pi ... dt
   };
-  for (const std::string code : {"21012", "22012", "23012", "24012", "25012", "22112", "23112", "24112", "25112",
-                                 "43012", "63112"}) {
+  for (const std::string code :
+       {"21012", "22012", "23012", "24012", "25012", "22112", "23112", "24112", "25112", "43012", "63112"}) {
     const naca5 a = naca5_of(code);
     const double design = 0.15 * a.design_lift, ideal = std::numbers::pi * fourier(a, 1);
     const double cm_c4 = std::numbers::pi / 4 * (fourier(a, 2) - fourier(a, 1));
-    std::printf("%s: ideal Cl %.4f (design %.2f), thin-airfoil Cm_c/4 %+.5f\n", code.c_str(), ideal, design, cm_c4);
+    std::printf("%s: ideal Cl %.4f (design %.2f), thin-airfoil Cm_c/4 %+.5f\n", code.c_str(), ideal, design,
+                cm_c4);
     EXPECT_NEAR(ideal, design, 0.03 * design) << code;
     if (a.reflexed) {
       EXPECT_LT(std::abs(cm_c4), 0.0015 * a.design_lift / 2) << code;
@@ -122,7 +124,8 @@ TEST(Naca5, TabulatedLinesGiveTheirDesignLiftAndReflexedLinesNoMoment) {
 // The tabulated constants make y_c continuous with a continuous slope at m,
 // and the mean line end at (0, 0) and (1, 0).
 TEST(Naca5, MeanLinesAreSmoothAndEndOnTheChord) {
-  for (const std::string code : {"21012", "22012", "23012", "24012", "25012", "22112", "23112", "24112", "25112"}) {
+  for (const std::string code :
+       {"21012", "22012", "23012", "24012", "25012", "22112", "23112", "24112", "25112"}) {
     const naca5 a = naca5_of(code);
     naca5_constants k;
     ASSERT_EQ(naca5_mean_line(a, k), "") << code;
@@ -191,7 +194,8 @@ TEST(Naca5, InviscidClAgreesWithXfoilAsNaca4Does) {
     for (const auto& p : peer) {
       c.alpha_deg = p.alpha;
       const double cl = solve(c).cl;
-      std::printf("%s alpha %+5.1f  Cl %.5f  XFOIL %.5f  (%+.3f%%)\n", name, p.alpha, cl, p.cl, 100 * (cl / p.cl - 1));
+      std::printf("%s alpha %+5.1f  Cl %.5f  XFOIL %.5f  (%+.3f%%)\n", name, p.alpha, cl, p.cl,
+                  100 * (cl / p.cl - 1));
       worst = std::max(worst, std::abs(cl - p.cl));
     }
     return worst;
