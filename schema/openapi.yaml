@@ -576,30 +576,33 @@ paths:
     get:
       tags: [windfields]
       summary: List stored wind fields, newest first (metadata only)
+      description: |
+        Cursor pagination, as GET /v1/jobs: pass `next_cursor` of one page as `cursor` to
+        get the next (older) page; the last page has no `next_cursor`. A walk visits every
+        field that existed when it started exactly once, whatever is uploaded meanwhile.
       operationId: listWindFields
       parameters:
         - name: limit
           in: query
           schema: {type: integer, minimum: 1, maximum: 200, default: 50}
-        - name: offset
+        - name: cursor
           in: query
-          schema: {type: integer, minimum: 0, default: 0}
+          description: A `next_cursor` this server returned (a malformed one is 400).
+          schema: {type: string}
       responses:
         '200':
-          description: One page; `next_offset` is present when more fields follow.
+          description: One page.
           content:
             application/json:
               schema:
                 type: object
-                required: [items, total, limit, offset]
+                required: [items, total]
                 properties:
                   items:
                     type: array
                     items: {$ref: '#/components/schemas/WindFieldMeta'}
                   total: {type: integer, description: Fields stored in all.}
-                  limit: {type: integer}
-                  offset: {type: integer}
-                  next_offset: {type: integer}
+                  next_cursor: {type: string}
         '400': {$ref: '#/components/responses/BadParameter'}
   /v1/windfields/{id}:
     parameters:

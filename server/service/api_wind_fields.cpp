@@ -1,6 +1,6 @@
 // The stored wind-field routes: upload a field as JSON or CSV (POST
-// /v1/windfields, body limit max_windfield_body), list them (GET, offset
-// pages) and read one back (GET /v1/windfields/{id}). A body that is not
+// /v1/windfields, body limit max_windfield_body), list them (GET, cursor
+// pages as /v1/jobs) and read one back (GET /v1/windfields/{id}). A body that is not
 // text at all is a 400 here; what it says about the grid is the contract's to
 // judge (422, parse_windfield / windfield_from_csv). Representations: see
 // stored_wind_fields.hpp.
@@ -104,24 +104,26 @@ void post_wind_field(const route_call& call) {
   send_json(res, 201, windfield_meta_json(stored));
 }
 
+// Newest first in cursor pages, as GET /v1/jobs: {items, next_cursor} (and
+// total); pass next_cursor back as ?cursor= for the next, older page.
 void list_wind_fields(const route_call& call) {
   const auto& [c, req, res, _] = call;
-  int limit = 50, offset = 0;
+  int limit = 50;
   if (req.has_param("limit")) {
     auto v = to_integer(req.get_param_value("limit"));
     if (!v || *v < 1 || *v > 200) return bad_parameter(res, "limit", "must be an integer 1..200");
     limit = static_cast<int>(*v);
   }
-  if (req.has_param("offset")) {
-    auto v = to_integer(req.get_param_value("offset"));
-    if (!v || *v < 0 || *v > 1000000000) return bad_parameter(res, "offset", "must be an integer 0..1000000000");
-    offset = static_cast<int>(*v);
+  std::optional<std::int64_t> before;
+  if (req.has_param("cursor") && !req.get_param_value("cursor").empty()) {
+    before = decode_cursor(req.get_param_value("cursor"));
+    if (!before) return bad_parameter(res, "cursor", "is not a cursor this server issued");
   }
-  auto page = c.store.list_windfields(limit, offset);
+  auto page = c.store.list_windfields_before(limit, before);
   nlohmann::json items = nlohmann::json::array();
   for (auto& m : page.items) items.push_back(windfield_meta_json(m));
-  nlohmann::json body = {{"items", std::move(items)}, {"total", page.total}, {"limit", limit}, {"offset", offset}};
-  if (offset + static_cast<std::int64_t>(page.items.size()) < page.total) body["next_offset"] = offset + limit;
+  nlohmann::json body = {{"items", std::move(items)}, {"total", page.total}};
+  if (page.next_before) body["next_cursor"] = encode_cursor(*page.next_before);
   send_json(res, 200, body);
 }
 

@@ -158,6 +158,7 @@ struct windfield_record {
 struct windfield_page {
   std::vector<windfield_meta> items;  // newest first
   std::int64_t total = 0;             // fields stored in all
+  std::optional<std::int64_t> next_before;  // list_windfields_before: pass as `before` for the next page
 };
 
 enum class cancel_outcome { not_found, canceled, requested, already_canceled, finished };
@@ -282,6 +283,9 @@ class job_store {
   virtual windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json) = 0;
   virtual std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document) = 0;
   virtual windfield_page list_windfields(int limit, int offset) = 0;  // newest first
+  // Newest first, ids below `before` (exclusive; all when absent), as list()
+  // pages jobs: next_before is set when older fields follow.
+  virtual windfield_page list_windfields_before(int limit, std::optional<std::int64_t> before) = 0;
 
   // Process liveness: upserts this process's row with seen_ms = now; drops it
   // (clean exit); lists the processes seen within max_age_ms.

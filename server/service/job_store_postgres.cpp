@@ -266,6 +266,7 @@ class postgres_job_store final : public job_store {
   windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json) override;
   std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document) override;
   windfield_page list_windfields(int limit, int offset) override;
+  windfield_page list_windfields_before(int limit, std::optional<std::int64_t> before) override;
   void heartbeat(const process_heartbeat& self) override;
   void remove_heartbeat(const std::string& id) override;
   std::vector<process_heartbeat> processes(std::int64_t max_age_ms) override;
@@ -792,6 +793,21 @@ windfield_page postgres_job_store::list_windfields(int limit, int offset) {
   auto r = single("read", "SELECT " WINDFIELD_COLUMNS " FROM windfields ORDER BY id DESC LIMIT $1 OFFSET $2",
                   pg::params().add(limit).add(offset));
   for (int i = 0; i < r.rows(); ++i) page.items.push_back(read_windfield(r, i));
+  auto n = single("read", "SELECT count(*) FROM windfields", {});
+  page.total = n.i64(0, 0);
+  return page;
+}
+
+windfield_page postgres_job_store::list_windfields_before(int limit, std::optional<std::int64_t> before) {
+  windfield_page page;
+  // One more than asked: whether an older page follows.
+  auto r = single("read", "SELECT " WINDFIELD_COLUMNS " FROM windfields WHERE id < $1 ORDER BY id DESC LIMIT $2",
+                  pg::params().add(before.value_or(INT64_MAX)).add(limit + 1));
+  for (int i = 0; i < r.rows(); ++i) page.items.push_back(read_windfield(r, i));
+  if (static_cast<int>(page.items.size()) > limit) {
+    page.items.pop_back();
+    page.next_before = page.items.back().id;
+  }
   auto n = single("read", "SELECT count(*) FROM windfields", {});
   page.total = n.i64(0, 0);
   return page;

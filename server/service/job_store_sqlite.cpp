@@ -300,6 +300,7 @@ class sqlite_job_store final : public job_store {
   windfield_meta insert_windfield(const windfield_meta& meta, const std::string& document_json) override;
   std::optional<windfield_record> get_windfield(std::int64_t id, bool with_document) override;
   windfield_page list_windfields(int limit, int offset) override;
+  windfield_page list_windfields_before(int limit, std::optional<std::int64_t> before) override;
   void heartbeat(const process_heartbeat& self) override;
   void remove_heartbeat(const std::string& id) override;
   std::vector<process_heartbeat> processes(std::int64_t max_age_ms) override;
@@ -851,6 +852,23 @@ windfield_page sqlite_job_store::list_windfields(int limit, int offset) {
   s.bind(1, limit).bind(2, offset);
   while (s.step()) page.items.push_back(read_windfield(s));
   s.reset();
+  auto n = c->prepare("SELECT count(*) FROM windfields");
+  if (n.step()) page.total = n.i64(0);
+  return page;
+}
+
+windfield_page sqlite_job_store::list_windfields_before(int limit, std::optional<std::int64_t> before) {
+  auto c = borrow();
+  windfield_page page;
+  // One more than asked: whether an older page follows.
+  auto s = c->prepare("SELECT " WINDFIELD_COLUMNS " FROM windfields WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
+  s.bind(1, before.value_or(INT64_MAX)).bind(2, limit + 1);
+  while (s.step()) page.items.push_back(read_windfield(s));
+  s.reset();
+  if (static_cast<int>(page.items.size()) > limit) {
+    page.items.pop_back();
+    page.next_before = page.items.back().id;
+  }
   auto n = c->prepare("SELECT count(*) FROM windfields");
   if (n.step()) page.total = n.i64(0);
   return page;

@@ -193,6 +193,20 @@ TEST_F(JobStore, WindFieldsAreStoredListedNewestFirstAndReadBack) {
     const auto p = plan(options.path, "SELECT id, name FROM windfields ORDER BY id DESC LIMIT 2 OFFSET 0");
     EXPECT_EQ(p.find("TEMP B-TREE"), std::string::npos) << p;
   }
+  // Cursor pages: ids below `before`, next_before while older ones follow.
+  page = store->list_windfields_before(2, std::nullopt);
+  ASSERT_EQ(page.items.size(), 2u);
+  EXPECT_EQ(page.items[0].id, ids[4]);
+  ASSERT_TRUE(page.next_before);
+  EXPECT_EQ(*page.next_before, ids[3]);
+  page = store->list_windfields_before(2, page.next_before);
+  ASSERT_EQ(page.items.size(), 2u);
+  EXPECT_EQ(page.items[0].id, ids[2]);
+  page = store->list_windfields_before(2, page.next_before);
+  ASSERT_EQ(page.items.size(), 1u);
+  EXPECT_EQ(page.items[0].id, ids[0]);
+  EXPECT_FALSE(page.next_before);
+  EXPECT_EQ(page.total, 5);
   store.reset();
   store = open_job_store(options);
   EXPECT_EQ(store->list_windfields(10, 0).total, 5);

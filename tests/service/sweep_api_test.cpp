@@ -212,12 +212,13 @@ TEST(WindFields, PostJsonAndCsvThenListAndGetRoundTrip) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 201) << r->body.substr(0, 300);
 
-  // Newest first, limit/offset with next_offset until the end.
+  // Newest first, in cursor pages as GET /v1/jobs ({items, next_cursor}),
+  // a walk unaffected by uploads made meanwhile.
   for (int i = 0; i < 3; ++i) post_field(c, sample_field("extra " + std::to_string(i)));
   auto all = body_json(c.Get("/v1/windfields"));
   ASSERT_EQ(all["items"].size(), 6u) << all.dump().substr(0, 300);
   EXPECT_EQ(all["total"], 6);
-  EXPECT_FALSE(all.contains("next_offset"));
+  EXPECT_FALSE(all.contains("next_cursor"));
   EXPECT_EQ(all["items"][0]["name"], "extra 2");
   EXPECT_EQ(all["items"][5]["id"], id);
   EXPECT_FALSE(all["items"][0].contains("u"));
@@ -226,15 +227,18 @@ TEST(WindFields, PostJsonAndCsvThenListAndGetRoundTrip) {
   for (int guard = 0; guard < 10; ++guard) {
     auto page = body_json(c.Get(path.c_str()));
     for (auto& item : page["items"]) paged.push_back(item["id"]);
-    if (!page.contains("next_offset")) break;
-    path = "/v1/windfields?limit=4&offset=" + std::to_string(page["next_offset"].get<int>());
+    if (guard == 0) post_field(c, sample_field("during the walk"));  // newer: not in this walk
+    if (!page.contains("next_cursor")) break;
+    path = "/v1/windfields?limit=4&cursor=" + page["next_cursor"].get<std::string>();
   }
   std::vector<std::string> expected;
   for (auto& item : all["items"]) expected.push_back(item["id"]);
   EXPECT_EQ(paged, expected);
-  EXPECT_EQ(body_json(c.Get("/v1/windfields?offset=100"))["items"].size(), 0u);
+  // The jobs listing pages the same way.
+  auto jobs = body_json(c.Get("/v1/jobs?limit=1"));
+  EXPECT_TRUE(jobs.contains("jobs"));
   expect_problem(c.Get("/v1/windfields?limit=0"), 400, "limit 0");
-  expect_problem(c.Get("/v1/windfields?offset=-1"), 400, "negative offset");
+  expect_problem(c.Get("/v1/windfields?cursor=not-a-cursor!"), 400, "bad cursor");
   expect_problem(c.Get("/v1/windfields?limit=abc"), 400, "limit abc");
 
   for (const char* p : {"/v1/windfields/wf_999", "/v1/windfields/1", "/v1/windfields/wf_0",
@@ -607,6 +611,9 @@ TEST(Sweeps, StoredIdsAreResolvedAtSubmission) {
   // A station case (no sweep) on the stored field is accepted too.
   json station = flight_case(stored(field), 5, 21);
   station.erase("sweep");
+  // (Not the default 250 ft: at alpha 5 the turned 50-chord square would
+  // reach below the grid's z = 0, which is refused.)
+  station["onset"]["station"] = {{"x", 0}, {"altitude", 1000}};
   const std::string sid = submit(c, station);
   auto job = body_json(c.Get(("/v1/jobs/" + sid).c_str()));
   EXPECT_EQ(job["kind"], "station");
