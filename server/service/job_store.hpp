@@ -172,6 +172,7 @@ struct windfield_record {
 struct windfield_page {
   std::vector<windfield_meta> items;  // newest first
   std::int64_t total = 0;             // fields stored in all
+  std::optional<std::int64_t> next_before;  // list_windfields_before: pass as `before` for the next page
 };
 
 // DELETE /v1/windfields/{id}: gone, unknown, or still named by queued or
@@ -347,6 +348,9 @@ class job_store {
   virtual windfield_remove_result remove_windfield(std::int64_t id) = 0;
   // Total bytes of the stored wind-field documents (what the quota counts).
   virtual std::int64_t windfield_bytes() = 0;
+  // Newest first, ids below `before` (exclusive; all when absent), as list()
+  // pages jobs: next_before is set when older fields follow.
+  virtual windfield_page list_windfields_before(int limit, std::optional<std::int64_t> before) = 0;
 
   // Process liveness: upserts this process's row with seen_ms = now; drops it
   // (clean exit); lists the processes seen within max_age_ms.

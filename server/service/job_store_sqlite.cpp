@@ -328,6 +328,7 @@ class sqlite_job_store final : public job_store {
   windfield_page list_windfields(int limit, int offset) override;
   windfield_remove_result remove_windfield(std::int64_t id) override;
   std::int64_t windfield_bytes() override;
+  windfield_page list_windfields_before(int limit, std::optional<std::int64_t> before) override;
   void heartbeat(const process_heartbeat& self) override;
   void remove_heartbeat(const std::string& id) override;
   std::vector<process_heartbeat> processes(std::int64_t max_age_ms) override;
@@ -1043,6 +1044,24 @@ std::int64_t sqlite_job_store::windfield_bytes() {
   auto c = borrow();
   auto q = c->prepare(windfield_bytes_sql);
   return q.step() ? q.i64(0) : 0;
+}
+
+
+windfield_page sqlite_job_store::list_windfields_before(int limit, std::optional<std::int64_t> before) {
+  auto c = borrow();
+  windfield_page page;
+  // One more than asked: whether an older page follows.
+  auto s = c->prepare("SELECT " WINDFIELD_COLUMNS " FROM windfields WHERE id < ?1 ORDER BY id DESC LIMIT ?2");
+  s.bind(1, before.value_or(INT64_MAX)).bind(2, limit + 1);
+  while (s.step()) page.items.push_back(read_windfield(s));
+  s.reset();
+  if (static_cast<int>(page.items.size()) > limit) {
+    page.items.pop_back();
+    page.next_before = page.items.back().id;
+  }
+  auto n = c->prepare("SELECT count(*) FROM windfields");
+  if (n.step()) page.total = n.i64(0);
+  return page;
 }
 
 void sqlite_job_store::probe_writable(std::size_t room) {

@@ -82,3 +82,9 @@ gtest_discover_tests(service_hostile_storage_test TEST_PREFIX "pg." DISCOVERY_TI
   PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED pg_cluster
              ENVIRONMENT "SHEARFOIL_TEST_ENGINE=postgresql"
              ENVIRONMENT_MODIFICATION "SHEARFOIL_TEST_PG_URI_FILE=set:${_pg_state}/uri")
+
+# Every shell block of README.md, run against the built executable and a
+# real server on a free 127.0.0.1 port (see the script for what it skips).
+add_test(NAME readme_commands
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py" "$<TARGET_FILE:shearfoil>" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 1800 LABELS service)
