@@ -163,8 +163,12 @@ export async function upload_windfield() {
       }
       response = await api('POST', '/v1/windfields', text, 'application/json');
     } else {
-      const query = new URLSearchParams({ length: $('#upload-length').value, speed: $('#upload-speed').value,
-        name: name || file.name.replace(/\.[^.]*$/, '') });
+      // Units the user picked; none by default, so the server reads the CSV's
+      // own "# units:" comment and otherwise uses its default (m, m/s), the
+      // same rule as the API and `shearfoil windfield`.
+      const query = new URLSearchParams({ name: name || file.name.replace(/\.[^.]*$/, '') });
+      if ($('#upload-length').value) query.set('length', $('#upload-length').value);
+      if ($('#upload-speed').value) query.set('speed', $('#upload-speed').value);
       response = await api('POST', `/v1/windfields?${query}`, text, 'text/csv');
     }
     if (response.status !== 201 && response.status !== 200) {
