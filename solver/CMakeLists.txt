@@ -7,6 +7,7 @@ add_library(shearfoil_solver STATIC
   src/influence.cpp
   src/panel_system.cpp
   src/rotational.cpp
+  src/far_field.cpp
   src/forces.cpp
   src/solve.cpp
   src/wind_field.cpp

@@ -97,7 +97,16 @@ struct grid_convolver::impl {
 
 grid_convolver::grid_convolver(int n, const std::vector<std::vector<double>>& kernels) : p_(std::make_unique<impl>()) {
   p_->n = n;
-  p_->m = 2 * n - 1;  // any size >= 2n - 1 avoids wrap-around
+  // Any size >= 2n - 1 avoids wrap-around; the smallest 2^a 3^b 5^c keeps
+  // kissfft on its fast radices (2n - 1 = 321 has the factor 107).
+  int m = 2 * n - 1;
+  for (;; ++m) {
+    int r = m;
+    for (int f : {2, 3, 5})
+      while (r % f == 0) r /= f;
+    if (r == 1) break;
+  }
+  p_->m = m;
   p_->kernel = kernels;
 }
 
@@ -131,13 +140,14 @@ void grid_convolver::apply(const std::vector<double>& f, int k, std::vector<doub
   if (static_cast<double>(nnz) * n * n < 40.0 * m * m * std::log2(double(m))) {
     out.assign(static_cast<std::size_t>(n) * n, 0.0);
     const std::vector<double>& K = p_->kernel[k];
+    const int mk = 2 * n - 1;  // the kernel table's row length
     for (int sj = 0; sj < n; ++sj) {
       if (cancel && cancel->load(std::memory_order_relaxed)) return;
       for (int si = 0; si < n; ++si) {
         const double z = f[static_cast<std::size_t>(sj) * n + si];
         if (z == 0.0) continue;
         for (int tj = 0; tj < n; ++tj) {
-          const double* kr = &K[(tj - sj + n - 1) * m + (n - 1 - si)];
+          const double* kr = &K[(tj - sj + n - 1) * mk + (n - 1 - si)];
           double* o = &out[static_cast<std::size_t>(tj) * n];
           for (int ti = 0; ti < n; ++ti) o[ti] += z * kr[ti];
         }
@@ -206,11 +216,29 @@ std::vector<vec2> grid_nodes(const domain& d) {
     for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(j) * n + i] = {x0 + i * h, y0 + j * h};
   return out;
 }
+// The contour's bounding box widened by `margin`: points outside it are
+// farther than `margin` from the contour and outside it.
+struct box {
+  double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+  bool contains(vec2 p) const { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
+};
+box contour_box(const panel_geometry& g, double margin) {
+  box b;
+  for (const vec2& q : g.nodes) {
+    b.x0 = std::min(b.x0, q.x - margin);
+    b.x1 = std::max(b.x1, q.x + margin);
+    b.y0 = std::min(b.y0, q.y - margin);
+    b.y1 = std::max(b.y1, q.y + margin);
+  }
+  return b;
+}
 std::vector<unsigned char> blocked_nodes(const std::vector<vec2>& nodes, const panel_geometry& g,
                                          const std::atomic<bool>* cancel) {
-  std::vector<unsigned char> out(nodes.size());
+  std::vector<unsigned char> out(nodes.size(), 0);
+  const box b = contour_box(g, 1e-3);
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     if (cancel && k % 256 == 0 && cancel->load(std::memory_order_relaxed)) break;
+    if (!b.contains(nodes[k])) continue;
     out[k] = inside_contour(g.nodes, nodes[k]) || distance_to_contour(g.nodes, nodes[k]) < 1e-6;
   }
   return out;
@@ -222,9 +250,10 @@ std::vector<double> outside_fractions(const std::vector<vec2>& nodes, const std:
                                       const panel_geometry& g, double h) {
   std::vector<double> out(nodes.size());
   constexpr int q = 8;
+  const box b = contour_box(g, h);
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     out[k] = blocked[k] ? 0.0 : 1.0;
-    if (distance_to_contour(g.nodes, nodes[k]) > 0.75 * h) continue;
+    if (!b.contains(nodes[k]) || distance_to_contour(g.nodes, nodes[k]) > 0.75 * h) continue;
     int outside = 0;
     for (int a = 0; a < q; ++a)
       for (int b = 0; b < q; ++b)

@@ -18,6 +18,7 @@
 #include "shearfoil/solver/influence.hpp"
 #include "shearfoil/solver/onset.hpp"
 #include "shearfoil/solver/panel_system.hpp"
+#include "shearfoil/solver/far_field.hpp"
 #include "shearfoil/solver/rotational.hpp"
 
 namespace shearfoil::solver {
@@ -268,15 +269,14 @@ std::string validate(const solve_case& c) {
 
 // The parts of a rotational solve that depend only on the airfoil and the
 // square (prepare_grid): the grid with its kernel tables and blocked nodes,
-// the panels' stream functions (and velocities) at the nodes, and the cells'
-// velocities at the control points.
+// the coupling of panels and cells (far_field.hpp), and with field output the
+// panels' velocities at the nodes.
 struct grid_parts {
   domain d;
   onset_field placeholder{uniform_flow{1.0}, std::nullopt, 0.0, 1.0};
   std::optional<vorticity_grid> grid;  // bound to placeholder; solves rebind it
-  std::optional<stream_influence> si;
+  std::optional<grid_coupling> coupling;
   std::optional<field_influence> gi;
-  Eigen::MatrixXd cell_u, cell_v;
 };
 
 struct prepared_airfoil::impl {
@@ -290,26 +290,9 @@ namespace {
 bool same_domain(const domain& a, const domain& b) {
   return a.size == b.size && a.grid == b.grid && a.center.x == b.center.x && a.center.y == b.center.y;
 }
-constexpr std::size_t max_precomputed_stream = 2'000'000;  // grid nodes x panels (~32 MB)
-constexpr std::size_t max_precomputed_cells = 4'000'000;   // panels x grid nodes (~64 MB)
+constexpr std::size_t max_precomputed_field = 2'000'000;  // grid nodes x panels (~32 MB), field output only
 
 bool stop_requested(const std::atomic<bool>* cancel) { return cancel && cancel->load(std::memory_order_relaxed); }
-
-void fill_cell_matrices(const vorticity_grid& grid, const panel_geometry& g, Eigen::MatrixXd& cu,
-                        Eigen::MatrixXd& cv, const std::atomic<bool>* cancel = nullptr) {
-  const int n = g.size();
-  const std::size_t g2 = grid.nodes().size();
-  cu.resize(n, static_cast<Eigen::Index>(g2));
-  cv.resize(n, static_cast<Eigen::Index>(g2));
-  for (std::size_t k = 0; k < g2; ++k) {
-    if (k % 64 == 0 && stop_requested(cancel)) return;
-    for (int i = 0; i < n; ++i) {
-      const vec2 w = grid.outside_fraction()[k] == 0.0 ? vec2{0.0, 0.0} : grid.unit_cell_velocity(k, g.control[i]);
-      cu(i, static_cast<Eigen::Index>(k)) = w.x;
-      cv(i, static_cast<Eigen::Index>(k)) = w.y;
-    }
-  }
-}
 }  // namespace
 
 void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field, const std::atomic<bool>* cancel) {
@@ -319,13 +302,10 @@ void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field, const 
   const panel_geometry& g = pa.p_->g;
   gp->grid.emplace(d, g, gp->placeholder, cancel);
   if (stop_requested(cancel)) return;
-  const std::size_t g2 = gp->grid->nodes().size(), n = static_cast<std::size_t>(g.size());
-  if (g2 * n <= max_precomputed_stream) {
-    gp->si = point_stream_influence(g, gp->grid->nodes());
-    if (with_field) gp->gi = point_influence(g, gp->grid->nodes());
-  }
-  if (g2 * n <= max_precomputed_cells) fill_cell_matrices(*gp->grid, g, gp->cell_u, gp->cell_v, cancel);
+  gp->coupling.emplace(*gp->grid, g, cancel);
   if (stop_requested(cancel)) return;
+  const std::size_t g2 = gp->grid->nodes().size(), n = static_cast<std::size_t>(g.size());
+  if (with_field && g2 * n <= max_precomputed_field) gp->gi = point_influence(g, gp->grid->nodes());
   pa.p_->grid = std::move(gp);
 }
 
@@ -447,222 +427,155 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const solve_
   return solve(pa, c, onset, control);
 }
 
-solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_model& onset,
-                   const solve_control& control) {
+namespace {
+
+solve_result canceled_result() {
   solve_result r;
-  if (!pa.ready()) {
-    r.status = solve_status::bad_input;
-    r.message = "prepared airfoil is not usable";
-    r.converged = false;
-    return r;
-  }
-  const airfoil_nodes& shape = pa.p_->shape;
-  const panel_geometry& g = pa.p_->g;
-  const panel_system* sys = &*pa.p_->sys;
-  const int n = g.size();
-  const double alpha = c.alpha_deg * pi / 180.0;
+  r.status = solve_status::canceled;
+  r.message = "canceled";
+  r.converged = false;
+  return r;
+}
 
-  // Every long loop below reads the cancel flag; a canceled solve returns
-  // at the next check and its partial arrays are never used.
-  const auto stopped = [&] { return stop_requested(control.cancel); };
-  const auto canceled = [&r] {
-    r = solve_result{};
-    r.status = solve_status::canceled;
-    r.message = "canceled";
-    r.converged = false;
-    return r;
-  };
-  std::vector<vec2> v0(n);
-  for (int i = 0; i < n; ++i) v0[i] = onset.velocity(g.control[i]);
-  const Eigen::VectorXd sigma = sys->solve_sources(v0);
-
-  const bool rotational = !onset.constant_vorticity();
-  const grid_parts* parts =
-      pa.p_->grid && same_domain(pa.p_->grid->d, c.grid_domain) ? pa.p_->grid.get() : nullptr;
+// One solve's working state, filled by the named steps of solve() below.
+struct solve_state {
+  const solve_case& c;
+  const onset_model& onset;
+  const panel_geometry& g;
+  const panel_system& sys;
+  const std::atomic<bool>* cancel;
+  int n = 0;
+  bool rotational = false;
+  bool held = false;  // a stated datum holds the iteration (parallel headwinds)
+  std::vector<vec2> v0;  // onset at the control points
+  Eigen::VectorXd sigma, gamma;
+  // The grid and its coupling to the panels: the prepared ones or our own.
+  const grid_parts* parts = nullptr;
   std::optional<vorticity_grid> grid;
-  if (rotational || c.want_field) {
-    if (parts)
-      grid.emplace(*parts->grid, onset);
-    else
-      grid.emplace(c.grid_domain, g, onset, control.cancel);
-    if (stopped()) return canceled();
-  }
-
-  // Panel influence at the grid nodes: precomputed (or prepared) when it fits.
-  const std::size_t g2 = grid ? grid->nodes().size() : 0;
-  const bool precompute = grid && g2 * n <= max_precomputed_stream;
-  std::optional<field_influence> gi_own;
-  std::optional<stream_influence> si_own;
-  const field_influence* gi = nullptr;
-  const stream_influence* si = nullptr;
-  const vec2 interior = interior_point(g);
-  std::vector<double> psi_fixed(g2, 0.0);  // onset + sources: the same every iteration
-  if (grid) {
-    if (precompute) {
-      if (parts && parts->si) {
-        si = &*parts->si;
-      } else {
-        si_own = point_stream_influence(g, grid->nodes());
-        si = &*si_own;
-      }
-      if (c.want_field) {
-        if (parts && parts->gi) {
-          gi = &*parts->gi;
-        } else {
-          gi_own = point_influence(g, grid->nodes());
-          gi = &*gi_own;
-        }
-      }
-    }
-    for (std::size_t k = 0; k < g2; ++k) {
-      if (k % 64 == 0 && stopped()) return canceled();
-      const vec2 p = grid->nodes()[k];
-      double ps = net_source_stream(g, sigma, p, interior);
-      if (si) {
-        ps += si->Ps.row(k).dot(sigma);
-      } else {
-        for (int j = 0; j < n; ++j) ps += sigma[j] * unit_stream(g, j, p, interior).source;
-      }
-      psi_fixed[k] = grid->onset_psi()[k] + ps;
-    }
-  }
-  auto grid_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, std::vector<double>& out) {
-    grid->vorticity_stream_at_nodes(zp, out, control.cancel);
-    Eigen::VectorXd pv;
-    if (si) pv = si->Pv * gamma;
-    for (std::size_t k = 0; k < g2; ++k) {
-      double v = 0.0;
-      if (si) {
-        v = pv[static_cast<Eigen::Index>(k)];
-      } else {
-        if (k % 64 == 0 && stopped()) return;  // the caller sees the flag
-        for (int j = 0; j < n; ++j) v += gamma[j] * unit_stream(g, j, grid->nodes()[k], interior).vortex;
-      }
-      out[k] += psi_fixed[k] + v;
-    }
-  };
-  // Velocity of unit cell vorticity at the control points (the area integral
-  // of eq. 3.44 and its tangential form), precomputed when it fits.
-  Eigen::MatrixXd cell_u_own, cell_v_own;
-  const Eigen::MatrixXd* cell_u = &cell_u_own;
-  const Eigen::MatrixXd* cell_v = &cell_v_own;
-  if (rotational && g2 * n <= max_precomputed_cells) {
-    if (parts && parts->cell_u.size() > 0) {
-      cell_u = &parts->cell_u;
-      cell_v = &parts->cell_v;
-    } else {
-      fill_cell_matrices(*grid, g, cell_u_own, cell_v_own, control.cancel);
-      if (stopped()) return canceled();
-    }
-  }
-
-  std::vector<double> u, v, psi, zeta_prime(g2, 0.0), zeta_used(g2, 0.0), zeta_next(g2, 0.0);
-  auto grid_velocity = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp) {
-    grid->vorticity_velocity_at_nodes(zp, u, v);
-    for (std::size_t k = 0; k < g2; ++k) {
-      double su, sv;
-      if (grid->blocked()[k]) {
-        u[k] = v[k] = 0.0;
-        continue;
-      }
-      if (!gi && k % 64 == 0 && stopped()) return;  // the caller sees the flag
-      if (gi) {
-        su = gi->Su.row(k).dot(sigma) + gi->Sv.row(k).dot(gamma);
-        sv = gi->Sv.row(k).dot(sigma) - gi->Su.row(k).dot(gamma);
-      } else {
-        const vec2 pv = panel_velocity(g, sigma, gamma, grid->nodes()[k]);
-        su = pv.x;
-        sv = pv.y;
-      }
-      u[k] += grid->onset_u()[k] + su;
-      v[k] += grid->onset_v()[k] + sv;
-    }
-  };
-
-  // Which datum the iteration holds: a stated one for parallel headwinds,
-  // the inflow edge (VORFLD transport) otherwise.
-  const bool held = rotational && onset.parallel_headwind() && c.datum.kind != datum_kind::inflow_edge;
-  r.datum_used = held || !rotational ? c.datum.kind : datum_kind::inflow_edge;
-  double datum_height = c.datum.height;
-  // Total stream function at a point off the grid (onset, panels, cells).
+  std::optional<grid_coupling> own_coupling;
+  const grid_coupling* coupling = nullptr;
+  std::size_t g2 = 0;
+  std::vector<double> psi_fixed;  // onset + sources at the nodes: the same every iteration
+  std::vector<double> psi, zeta_prime, zeta_used;
+  std::vector<vec2> extra;        // rotational velocity at the control points
   std::vector<vec2> cont_unit[2];  // continuation velocity at the control points per unit displacement
-  if (held) {
-    grid->set_continuation(continuation_reach * c.grid_domain.size);
-    for (int side = 0; side < 2; ++side)
-      for (int i = 0; i < n; ++i) cont_unit[side].push_back(grid->continuation_unit_velocity(side, g.control[i]));
-  }
-  auto point_stream = [&](const Eigen::VectorXd& gamma, const std::vector<double>& zp, vec2 p) {
-    return onset.stream_function(p) + panel_stream_function(g, sigma, gamma, p) + grid->vorticity_stream(zp, p) +
-           grid->continuation_stream(zp, p);
-  };
+  double datum_height = 0.0;
 
-  Eigen::VectorXd gamma, gamma_prev;
-  std::vector<vec2> extra;
-  const double scale = onset.speed_scale();
+  solve_state(const solve_case& cc, const onset_model& o, const panel_geometry& gg, const panel_system& s,
+              const std::atomic<bool>* cn)
+      : c(cc), onset(o), g(gg), sys(s), cancel(cn), n(gg.size()) {}
+  bool stopped() const { return stop_requested(cancel); }
+};
+
+// Onset at the control points and the source strengths (eq. 3.38).
+void solve_sources(solve_state& s) {
+  s.v0.resize(s.n);
+  for (int i = 0; i < s.n; ++i) s.v0[i] = s.onset.velocity(s.g.control[i]);
+  s.sigma = s.sys.solve_sources(s.v0);
+}
+
+// The grid over the square (prepared or built), its coupling to the panels
+// and the fixed part of the stream function at its nodes. False when canceled.
+bool bind_grid(solve_state& s) {
+  if (s.parts) {
+    s.grid.emplace(*s.parts->grid, s.onset);
+    s.coupling = &*s.parts->coupling;
+  } else {
+    s.grid.emplace(s.c.grid_domain, s.g, s.onset, s.cancel);
+    if (s.stopped()) return false;
+    s.own_coupling.emplace(*s.grid, s.g, s.cancel);
+    if (s.stopped()) return false;
+    s.coupling = &*s.own_coupling;
+  }
+  s.g2 = s.grid->nodes().size();
+  s.psi_fixed = s.grid->onset_psi();
+  s.coupling->add_source_stream(s.sigma, s.psi_fixed);
+  s.zeta_prime.assign(s.g2, 0.0);
+  s.zeta_used.assign(s.g2, 0.0);
+  return true;
+}
+
+// Stream function at every node: onset, sources, vortices, cell vorticity and
+// (held datum) the continuation beyond the square.
+void node_stream(solve_state& s, const std::vector<double>& zp) {
+  s.grid->vorticity_stream_at_nodes(zp, s.psi, s.cancel);
+  if (s.stopped()) return;
+  for (std::size_t k = 0; k < s.g2; ++k) s.psi[k] += s.psi_fixed[k];
+  s.coupling->add_vortex_stream(s.gamma, s.psi);
+  if (s.held) s.grid->add_continuation_stream_at_nodes(zp, s.psi);
+}
+
+// Velocity of the perturbation vorticity at the control points (the area
+// integral of eq. 3.44), with the held datum's continuation.
+void rotational_velocity(solve_state& s) {
+  s.coupling->cell_velocity(s.zeta_used, s.extra);
+  if (!s.held) return;
+  for (int side = 0; side < 2; ++side) {
+    const double d = s.grid->edge_displacement(s.zeta_used, side);
+    for (int i = 0; i < s.n; ++i) {
+      s.extra[i].x += d * s.cont_unit[side][i].x;
+      s.extra[i].y += d * s.cont_unit[side][i].y;
+    }
+  }
+}
+
+// The vorticity that the current flow carries: omega_up(Y(psi)) held by the
+// datum, or the inflow edge's transport (VORFLD).
+std::vector<double> carried_vorticity(solve_state& s) {
+  if (!s.held) return s.grid->transport(s.psi);
+  // psi_body from the dividing streamline at the stagnation point; the shift
+  // maps it to psi_up(y_s).
+  const stagnation_point sp = find_stagnation(s.g, s.sys.surface_speed(s.v0, s.sigma, s.gamma, s.extra));
+  if (s.c.datum.kind == datum_kind::stagnation_height) s.datum_height = s.onset.wind_height(sp.at);
+  const double psi_probe = s.onset.stream_function(sp.probe) + panel_stream_function(s.g, s.sigma, s.gamma, sp.probe) +
+                           s.grid->vorticity_stream(s.zeta_used, sp.probe) +
+                           s.grid->continuation_stream(s.zeta_used, sp.probe);
+  const double shift = s.onset.upstream_stream(s.datum_height) - psi_probe;
+  return s.grid->held_vorticity(s.psi, shift, s.datum_height);
+}
+
+// The fixed-point iteration on the perturbation vorticity with Anderson
+// mixing; fills r.iterations, residual_history, converged and status. False
+// when canceled.
+bool iterate(solve_state& s, solve_result& r, const solve_control& control) {
+  const solve_case& c = s.c;
+  if (s.held) {
+    s.grid->set_continuation(continuation_reach * c.grid_domain.size);
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < s.n; ++i) s.cont_unit[side].push_back(s.grid->continuation_unit_velocity(side, s.g.control[i]));
+  }
+  Eigen::VectorXd gamma_prev;
+  const double scale = s.onset.speed_scale();
   anderson_mixer mixer(4, c.iterate.relaxation);
-  r.converged = !rotational;
+  r.converged = !s.rotational;
   r.status = solve_status::ok;
   for (int k = 1; k <= c.iterate.max; ++k) {
-    if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
-      r.status = solve_status::canceled;
-      r.message = "canceled";
-      r.converged = false;
-      return r;
-    }
-    zeta_used = zeta_prime;
-    extra.clear();
-    if (rotational && k > 1) {
-      extra.resize(n);
-      if (cell_u->size() > 0) {
-        const Eigen::Map<const Eigen::VectorXd> z(zeta_used.data(), static_cast<Eigen::Index>(g2));
-        const Eigen::VectorXd eu = *cell_u * z, ev = *cell_v * z;
-        for (int i = 0; i < n; ++i) extra[i] = {eu[i], ev[i]};
-      } else {
-        for (int i = 0; i < n; ++i) {
-          if (i % 8 == 0 && stopped()) return canceled();
-          extra[i] = grid->vorticity_velocity(zeta_used, g.control[i]);
-        }
-      }
-      if (held)
-        for (int side = 0; side < 2; ++side) {
-          const double d = grid->edge_displacement(zeta_used, side);
-          for (int i = 0; i < n; ++i) {
-            extra[i].x += d * cont_unit[side][i].x;
-            extra[i].y += d * cont_unit[side][i].y;
-          }
-        }
-    }
-    gamma = sys->solve_vortices(v0, sigma, extra);
+    if (s.stopped()) return false;
+    s.zeta_used = s.zeta_prime;
+    s.extra.clear();
+    if (s.rotational && k > 1) rotational_velocity(s);
+    s.gamma = s.sys.solve_vortices(s.v0, s.sigma, s.extra);
     r.iterations = k;
-    if (!rotational) break;
-    grid_stream(gamma, zeta_used, psi);
-    if (stopped()) return canceled();
-    if (held) grid->add_continuation_stream_at_nodes(zeta_used, psi);
-    if (held) {
-      // psi_body from the dividing streamline at the stagnation point; the
-      // shift maps it to psi_up(y_s).
-      const stagnation_point sp = find_stagnation(g, sys->surface_speed(v0, sigma, gamma, extra));
-      if (c.datum.kind == datum_kind::stagnation_height) datum_height = onset.wind_height(sp.at);
-      const double shift = onset.upstream_stream(datum_height) - point_stream(gamma, zeta_used, sp.probe);
-      zeta_next = grid->held_vorticity(psi, shift, datum_height);
-    } else {
-      zeta_next = grid->transport(psi);
-    }
+    if (!s.rotational) break;
+    node_stream(s, s.zeta_used);
+    if (s.stopped()) return false;
+    const std::vector<double> zeta_next = carried_vorticity(s);
     {
-      const Eigen::Map<const Eigen::VectorXd> x(zeta_prime.data(), static_cast<Eigen::Index>(g2));
-      const Eigen::Map<const Eigen::VectorXd> tx(zeta_next.data(), static_cast<Eigen::Index>(g2));
+      const Eigen::Map<const Eigen::VectorXd> x(s.zeta_prime.data(), static_cast<Eigen::Index>(s.g2));
+      const Eigen::Map<const Eigen::VectorXd> tx(zeta_next.data(), static_cast<Eigen::Index>(s.g2));
       const Eigen::VectorXd nx = mixer.next(x, tx);
-      for (std::size_t q = 0; q < g2; ++q) zeta_prime[q] = grid->outside_fraction()[q] == 0.0 ? 0.0 : nx[static_cast<Eigen::Index>(q)];
+      const std::vector<double>& outside = s.grid->outside_fraction();
+      for (std::size_t q = 0; q < s.g2; ++q) s.zeta_prime[q] = outside[q] == 0.0 ? 0.0 : nx[static_cast<Eigen::Index>(q)];
     }
     if (k > 1) {
-      const double res = (gamma - gamma_prev).cwiseAbs().maxCoeff() / scale;
+      const double res = (s.gamma - gamma_prev).cwiseAbs().maxCoeff() / scale;
       r.residual_history.push_back(res);
       if (control.progress) control.progress(k, res);
       if (!std::isfinite(res)) {
         r.status = solve_status::singular;
         r.message = "iteration diverged (non-finite vortex strengths)";
         r.converged = false;
-        return r;
+        return true;
       }
       if (res <= c.iterate.tolerance) {
         r.converged = true;
@@ -671,53 +584,57 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
     } else if (control.progress) {
       control.progress(k, 0.0);
     }
-    gamma_prev = gamma;
+    gamma_prev = s.gamma;
   }
-  if (rotational && !r.converged) {
+  if (s.rotational && !r.converged) {
     r.status = solve_status::not_converged;
     r.message = cat("not converged after ", r.iterations, " iterations");
   }
+  return true;
+}
 
-  if (!extra.empty() && static_cast<int>(extra.size()) != n) extra.clear();
-  Eigen::VectorXd vs = sys->surface_speed(v0, sigma, gamma, extra);
-
-  // U(y_inf): far-upstream speed on the stagnation streamline.
+// U(y_inf) and the Cp reference: the onset's stagnation streamline at the
+// inflow boundary, or the held layer.
+void upstream_reference(const solve_state& s, const Eigen::VectorXd& vs, solve_result& r) {
+  const onset_model& onset = s.onset;
+  const double alpha = s.c.alpha_deg * pi / 180.0;
   upstream_point up =
-      find_upstream(g, vs, onset, c.grid_domain, [&](vec2 p) { return onset.stream_function(p); });
-  if (held) {
+      find_upstream(s.g, vs, onset, s.c.grid_domain, [&](vec2 p) { return onset.stream_function(p); });
+  if (s.held) {
     // The layer held by the datum arrives at the stagnation point; y_upstream
     // is where that layer crosses the left edge (airfoil axes).
-    up.speed = onset.upstream_speed(datum_height);
-    up.y = (datum_height + up.x * std::sin(alpha)) / std::cos(alpha);
+    up.speed = onset.upstream_speed(s.datum_height);
+    up.y = (s.datum_height + up.x * std::sin(alpha)) / std::cos(alpha);
   }
-  r.datum_height = held ? datum_height : onset.wind_height({up.x, up.y});
+  r.datum_height = s.held ? s.datum_height : onset.wind_height({up.x, up.y});
   r.u_upstream = up.speed;
   r.y_upstream = up.y;
   r.x_upstream = up.x;
-  r.reference_is_stagnation = c.cp_reference.stagnation_streamline;
-  r.reference_speed = c.cp_reference.stagnation_streamline ? up.speed : c.cp_reference.speed;
+  r.reference_is_stagnation = s.c.cp_reference.stagnation_streamline;
+  r.reference_speed = s.c.cp_reference.stagnation_streamline ? up.speed : s.c.cp_reference.speed;
+}
 
-  // Boundary layers (and with displacement coupling the coupled surface speed).
-  if (c.viscous) r.viscous = solve_viscous(*sys, v0, extra, r.reference_speed, alpha, *c.viscous, vs);
-
-  const double head2 = up.speed * up.speed, ref2 = r.reference_speed * r.reference_speed;
+// Cp from the surface speed, the forces and the per-panel arrays.
+void surface_results(const solve_state& s, const airfoil_nodes& shape, const Eigen::VectorXd& vs, solve_result& r) {
+  const panel_geometry& g = s.g;
+  const int n = s.n;
+  const double head2 = r.u_upstream * r.u_upstream, ref2 = r.reference_speed * r.reference_speed;
   Eigen::VectorXd cp(n);
   for (int i = 0; i < n; ++i) cp[i] = (head2 - vs[i] * vs[i]) / ref2;
-  const force_coefficients f = integrate_forces(g, cp, alpha);
+  const force_coefficients f = integrate_forces(g, cp, s.c.alpha_deg * pi / 180.0);
   r.cl = f.cl;
   r.cd = f.cd;
   r.cm_le = f.cm_le;
   r.cm_c4 = f.cm_c4;
   r.zero_lift_angle_deg = shape.zero_lift_angle * 180.0 / pi;
-
   r.nodes = g.nodes;
   r.lower_panels = g.lower;
   r.upper_panels = g.upper;
   for (int i = 0; i < n; ++i) {
     r.x.push_back(g.control[i].x);
     r.y.push_back(g.control[i].y);
-    r.sigma.push_back(sigma[i]);
-    r.gamma.push_back(gamma[i]);
+    r.sigma.push_back(s.sigma[i]);
+    r.gamma.push_back(s.gamma[i]);
     r.vs.push_back(vs[i]);
     r.cp.push_back(cp[i]);
   }
@@ -731,25 +648,91 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
     r.upper.y.push_back(g.control[i].y);
     r.upper.cp.push_back(cp[i]);
   }
+}
 
-  if (c.want_field && grid) {
-    grid_velocity(gamma, zeta_used);
-    if (!rotational) grid_stream(gamma, zeta_used, psi);
-    if (stopped()) return canceled();
-    grid_field fld;
-    fld.n = grid->n();
-    for (std::size_t k = 0; k < g2; ++k) {
-      fld.x.push_back(grid->nodes()[k].x);
-      fld.y.push_back(grid->nodes()[k].y);
-      fld.u.push_back(u[k]);
-      fld.v.push_back(v[k]);
-      fld.onset_vorticity.push_back(grid->onset_vorticity()[k]);
-      fld.vorticity.push_back(grid->onset_vorticity()[k] + (rotational ? zeta_prime[k] : 0.0));
-      fld.stream_function.push_back(psi[k]);
-      fld.inside.push_back(grid->blocked()[k]);
-    }
-    r.field = std::move(fld);
+// Velocity, vorticity and stream function at the grid nodes. False when canceled.
+bool field_output(solve_state& s, solve_result& r) {
+  const vorticity_grid& grid = *s.grid;
+  const std::size_t g2 = s.g2;
+  std::optional<field_influence> gi_own;
+  const field_influence* gi = s.parts && s.parts->gi ? &*s.parts->gi : nullptr;
+  if (!gi && g2 * static_cast<std::size_t>(s.n) <= max_precomputed_field) {
+    gi_own = point_influence(s.g, grid.nodes());
+    gi = &*gi_own;
   }
+  std::vector<double> u, v;
+  grid.vorticity_velocity_at_nodes(s.zeta_used, u, v);
+  for (std::size_t k = 0; k < g2; ++k) {
+    if (grid.blocked()[k]) {
+      u[k] = v[k] = 0.0;
+      continue;
+    }
+    if (!gi && k % 64 == 0 && s.stopped()) return false;
+    double su, sv;
+    if (gi) {
+      su = gi->Su.row(k).dot(s.sigma) + gi->Sv.row(k).dot(s.gamma);
+      sv = gi->Sv.row(k).dot(s.sigma) - gi->Su.row(k).dot(s.gamma);
+    } else {
+      const vec2 pv = panel_velocity(s.g, s.sigma, s.gamma, grid.nodes()[k]);
+      su = pv.x;
+      sv = pv.y;
+    }
+    u[k] += grid.onset_u()[k] + su;
+    v[k] += grid.onset_v()[k] + sv;
+  }
+  if (!s.rotational) node_stream(s, s.zeta_used);
+  if (s.stopped()) return false;
+  grid_field fld;
+  fld.n = grid.n();
+  for (std::size_t k = 0; k < g2; ++k) {
+    fld.x.push_back(grid.nodes()[k].x);
+    fld.y.push_back(grid.nodes()[k].y);
+    fld.u.push_back(u[k]);
+    fld.v.push_back(v[k]);
+    fld.onset_vorticity.push_back(grid.onset_vorticity()[k]);
+    fld.vorticity.push_back(grid.onset_vorticity()[k] + (s.rotational ? s.zeta_prime[k] : 0.0));
+    fld.stream_function.push_back(s.psi[k]);
+    fld.inside.push_back(grid.blocked()[k]);
+  }
+  r.field = std::move(fld);
+  return true;
+}
+
+}  // namespace
+
+solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_model& onset,
+                   const solve_control& control) {
+  solve_result r;
+  if (!pa.ready()) {
+    r.status = solve_status::bad_input;
+    r.message = "prepared airfoil is not usable";
+    r.converged = false;
+    return r;
+  }
+  // Every long loop below reads the cancel flag; a canceled solve returns
+  // at the next check and its partial arrays are never used.
+  solve_state s(c, onset, pa.p_->g, *pa.p_->sys, control.cancel);
+  solve_sources(s);
+  s.rotational = !onset.constant_vorticity();
+  if (pa.p_->grid && same_domain(pa.p_->grid->d, c.grid_domain)) s.parts = pa.p_->grid.get();
+  if ((s.rotational || c.want_field) && !bind_grid(s)) return canceled_result();
+
+  // Which datum the iteration holds: a stated one for parallel headwinds,
+  // the inflow edge (VORFLD transport) otherwise.
+  s.held = s.rotational && onset.parallel_headwind() && c.datum.kind != datum_kind::inflow_edge;
+  r.datum_used = s.held || !s.rotational ? c.datum.kind : datum_kind::inflow_edge;
+  s.datum_height = c.datum.height;
+  if (!iterate(s, r, control)) return canceled_result();
+  if (r.status == solve_status::singular) return r;
+
+  if (!s.extra.empty() && static_cast<int>(s.extra.size()) != s.n) s.extra.clear();
+  Eigen::VectorXd vs = s.sys.surface_speed(s.v0, s.sigma, s.gamma, s.extra);
+  upstream_reference(s, vs, r);
+  // Boundary layers (and with displacement coupling the coupled surface speed).
+  if (c.viscous)
+    r.viscous = solve_viscous(s.sys, s.v0, s.extra, r.reference_speed, c.alpha_deg * pi / 180.0, *c.viscous, vs);
+  surface_results(s, pa.p_->shape, vs, r);
+  if (c.want_field && s.grid && !field_output(s, r)) return canceled_result();
 
   // Never hand out a NaN: a non-finite coefficient is a numerical failure.
   bool finite = finite_all({r.cl, r.cd, r.cm_le, r.cm_c4, r.u_upstream, r.y_upstream, r.reference_speed});
