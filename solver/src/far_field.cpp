@@ -37,6 +37,45 @@ void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
   }
 }
 
+double wrap(double a) {  // to (-pi, pi]
+  a = std::remainder(a, 2.0 * pi);
+  return a <= -pi ? a + 2.0 * pi : a;
+}
+
+// Source stream functions at p (outside the contour) of every panel with unit
+// density: int_j [arg(p - s) - arg(p - c)] ds on the branch that is
+// continuous along the contour, walked node by node both ways from the
+// leading-edge node (where arg(p - LE) - arg(p - c) is principal: the segment
+// from c to the leading edge lies inside the body). influence.cpp's
+// unit_stream() picks each panel's branch from its mid-panel angle instead,
+// which is wrong by 2 pi l_j for the points that a segment from c to panel j
+// passes through outside the body: a thin shadow below the lower surface
+// near a cambered trailing edge, where it made psi dip by 0.07 (U0 = 1).
+void walked_source_stream(const panel_geometry& g, vec2 p, vec2 c, std::vector<double>& out) {
+  const int n = g.size();
+  out.assign(n, 0.0);
+  const double ref = std::atan2(p.y - c.y, p.x - c.x);
+  auto node_angle = [&](int k) { return std::atan2(p.y - g.nodes[k].y, p.x - g.nodes[k].x); };
+  // Continuous angle (relative to ref) at every node.
+  std::vector<double> A(n + 1);
+  const int le = g.lower;
+  A[le] = wrap(node_angle(le) - ref);
+  for (int k = le + 1; k <= n; ++k) A[k] = A[k - 1] + wrap(node_angle(k) - node_angle(k - 1));
+  for (int k = le - 1; k >= 0; --k) A[k] = A[k + 1] + wrap(node_angle(k) - node_angle(k + 1));
+  for (int j = 0; j < n; ++j) {
+    const double cs = g.cos_t[j], sn = g.sin_t[j], l = g.length[j];
+    const vec2 o = g.nodes[j];
+    const double x = cs * (p.x - o.x) + sn * (p.y - o.y), z = -sn * (p.x - o.x) + cs * (p.y - o.y);
+    const double w0 = x, w1 = x - l, r0 = w0 * w0 + z * z, r1 = w1 * w1 + z * z;
+    const double ln0 = r0 > 0.0 ? std::log(r0) : 0.0, ln1 = r1 > 0.0 ? std::log(r1) : 0.0;
+    const double a0 = std::atan2(z, w0), a1 = std::atan2(z, w1);
+    // int_0^l atan2(z, x - s) ds in local angles, then shifted so that the
+    // angle at the start node is A[j].
+    const double G = (w0 * a0 + 0.5 * z * ln0) - (w1 * a1 + 0.5 * z * ln1);
+    out[j] = G + l * (A[j] - a0);
+  }
+}
+
 }  // namespace
 
 grid_coupling::grid_coupling(const vorticity_grid& grid, const panel_geometry& g, const std::atomic<bool>* cancel) {
@@ -85,12 +124,15 @@ grid_coupling::grid_coupling(const vorticity_grid& grid, const panel_geometry& g
   }
   near_ps_.resize(static_cast<Eigen::Index>(near_nodes_.size()), n);
   near_pv_.resize(static_cast<Eigen::Index>(near_nodes_.size()), n);
+  std::vector<double> walked;
   for (std::size_t r = 0; r < near_nodes_.size(); ++r) {
     if (r % 16 == 0 && stop_requested(cancel)) return;
     const vec2 p = nodes[near_nodes_[r]];
+    const bool outside = !grid.blocked()[static_cast<std::size_t>(near_nodes_[r])];
+    if (outside) walked_source_stream(g, p, c_, walked);
     for (int j = 0; j < n; ++j) {
       const panel_stream s = unit_stream(g, j, p, c_);
-      near_ps_(static_cast<Eigen::Index>(r), j) = s.source;
+      near_ps_(static_cast<Eigen::Index>(r), j) = outside ? walked[j] : s.source;
       near_pv_(static_cast<Eigen::Index>(r), j) = s.vortex;
     }
   }

@@ -283,7 +283,8 @@ struct prepared_airfoil::impl {
   airfoil_nodes shape;
   panel_geometry g;
   std::optional<panel_system> sys;  // refers to g: impl never moves (held by unique_ptr)
-  std::unique_ptr<grid_parts> grid;  // from prepare_grid()
+  std::unique_ptr<grid_parts> grid;       // from prepare_grid()
+  std::unique_ptr<grid_parts> companion;  // the extrapolation's coarser grid on the same square
 };
 
 namespace {
@@ -295,18 +296,40 @@ constexpr std::size_t max_precomputed_field = 2'000'000;  // grid nodes x panels
 bool stop_requested(const std::atomic<bool>* cancel) { return cancel && cancel->load(std::memory_order_relaxed); }
 }  // namespace
 
-void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field, const std::atomic<bool>* cancel) {
-  if (!pa.ready() || d.grid < 5 || !(d.size > 0.0)) return;
+namespace {
+std::unique_ptr<grid_parts> make_grid_parts(const panel_geometry& g, const domain& d, bool with_field,
+                                            const std::atomic<bool>* cancel) {
   auto gp = std::make_unique<grid_parts>();
   gp->d = d;
-  const panel_geometry& g = pa.p_->g;
   gp->grid.emplace(d, g, gp->placeholder, cancel);
-  if (stop_requested(cancel)) return;
+  if (stop_requested(cancel)) return nullptr;
   gp->coupling.emplace(*gp->grid, g, cancel);
-  if (stop_requested(cancel)) return;
+  if (stop_requested(cancel)) return nullptr;
   const std::size_t g2 = gp->grid->nodes().size(), n = static_cast<std::size_t>(g.size());
   if (with_field && g2 * n <= max_precomputed_field) gp->gi = point_influence(g, gp->grid->nodes());
+  return gp;
+}
+// The extrapolation's companion grid: (G - 1)/2 + 1 nodes on the same square.
+domain companion_domain(const domain& d) {
+  domain c = d;
+  c.grid = (d.grid - 1) / 2 + 1;
+  return c;
+}
+constexpr int min_extrapolated_grid = 9;
+}  // namespace
+
+void prepare_grid(prepared_airfoil& pa, const domain& d, bool with_field, const std::atomic<bool>* cancel) {
+  if (!pa.ready() || d.grid < 5 || !(d.size > 0.0)) return;
+  const panel_geometry& g = pa.p_->g;
+  std::unique_ptr<grid_parts> gp = make_grid_parts(g, d, with_field, cancel);
+  if (!gp) return;
+  std::unique_ptr<grid_parts> cp;
+  if (d.grid >= min_extrapolated_grid) {
+    cp = make_grid_parts(g, companion_domain(d), false, cancel);
+    if (!cp) return;
+  }
   pa.p_->grid = std::move(gp);
+  pa.p_->companion = std::move(cp);
 }
 
 prepared_airfoil::prepared_airfoil() : p_(std::make_unique<impl>()) {}
@@ -355,25 +378,37 @@ solve_result solve(const solve_case& c, const solve_control& control) {
   solve_result r = solve(pa, c, control);
   if (r.status == solve_status::ok && c.estimate_uncertainty &&
       !onset_field(c.onset, c.vertical_draft, 0.0, c.grid_domain.size).constant_vorticity()) {
-    // Two companions: half the grid resolution and half the panels on the
-    // same square; half the square at the same spacing (drafts are defined
-    // on the square, so only the first applies to them).
-    solve_case fine_grid = c, half_square = c;
-    for (solve_case* cc : {&fine_grid, &half_square}) {
-      cc->estimate_uncertainty = false;
-      cc->want_field = false;
-      cc->grid_domain.grid = (c.grid_domain.grid - 1) / 2 + 1;
+    // The grid: an extrapolated result states the size of its correction
+    // (which bounds the grid error left; measured 5-20 times smaller); any
+    // other the change to half the grid resolution with half the panels. The
+    // square (headwinds only: drafts are defined on the square): half the
+    // square at the same spacing, compared on the case's own grid.
+    std::vector<solve_case> companions;
+    const double cl_own = r.cl_unextrapolated.value_or(r.cl);
+    if (r.cl_unextrapolated) {
+      r.cl_uncertainty = std::abs(r.cl - *r.cl_unextrapolated);
+    } else {
+      solve_case coarse = c;
+      coarse.grid_domain.grid = (c.grid_domain.grid - 1) / 2 + 1;
+      coarse.panels.lower = std::max(2, c.panels.lower / 2);
+      coarse.panels.upper = std::max(2, c.panels.upper / 2);
+      companions.push_back(coarse);
     }
-    fine_grid.panels.lower = std::max(2, c.panels.lower / 2);
-    fine_grid.panels.upper = std::max(2, c.panels.upper / 2);
-    half_square.grid_domain.size = 0.5 * c.grid_domain.size;
-    std::vector<const solve_case*> companions{&fine_grid};
-    if (!c.vertical_draft) companions.push_back(&half_square);
-    for (const solve_case* cc : companions) {
-      if (!validate(*cc).empty()) continue;
-      const solve_result rc = solve(*cc, {nullptr, control.cancel});
+    if (!c.vertical_draft) {
+      solve_case half = c;
+      half.grid_domain.grid = (c.grid_domain.grid - 1) / 2 + 1;
+      half.grid_domain.size = 0.5 * c.grid_domain.size;
+      half.extrapolate_grid = false;
+      companions.push_back(half);
+    }
+    for (solve_case& cc : companions) {
+      cc.estimate_uncertainty = false;
+      cc.want_field = false;
+      if (!validate(cc).empty()) continue;
+      const solve_result rc = solve(cc, {nullptr, control.cancel});
       if (rc.status != solve_status::ok) continue;
-      r.cl_uncertainty = std::max(r.cl_uncertainty.value_or(0.0), std::abs(r.cl - rc.cl));
+      const double base = cc.extrapolate_grid ? r.cl : cl_own;
+      r.cl_uncertainty = std::max(r.cl_uncertainty.value_or(0.0), std::abs(base - rc.cl));
     }
   }
   return r;
@@ -474,6 +509,36 @@ void solve_sources(solve_state& s) {
   s.sigma = s.sys.solve_sources(s.v0);
 }
 
+// Rotational iterations label every node by its stream function, which must
+// then be single-valued: a net source q = sum sigma_j l_j (the collocated
+// onset flux does not close exactly; q = O(1/N)) gives psi a jump of 2 pi q
+// along its branch cut, which runs downstream through the wake and the jet,
+// and every node across it gets another layer's vorticity. That spurious
+// vorticity grows with the square (Cl fell 1.6 % per doubling of S for the
+// 0.5-chord jet) and made Cl converge at first order in N. A uniform density
+// -q / L closes the flux; it changes the normal velocity at the control
+// points by O(q / L), the order of the collocation error itself. Only for a
+// held datum whose onset vorticity varies (a constant one is carried
+// unchanged, and such a solve stays the irrotational one); the inflow-edge
+// transport stays the dissertation's (for its drafts this changes Cl by
+// 0.2-0.4 %, far less than that first-order transport's own grid error).
+void close_source_flux(solve_state& s) {
+  const std::vector<double>& z0 = s.grid->onset_vorticity();
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (std::size_t k = 0; k < s.g2; ++k)
+    if (!s.grid->blocked()[k]) {
+      lo = std::min(lo, z0[k]);
+      hi = std::max(hi, z0[k]);
+    }
+  if (!(hi - lo > 1e-9 * s.onset.speed_scale())) return;
+  double q = 0.0, length = 0.0;
+  for (int j = 0; j < s.n; ++j) {
+    q += s.sigma[j] * s.g.length[j];
+    length += s.g.length[j];
+  }
+  s.sigma.array() -= q / length;
+}
+
 // The grid over the square (prepared or built), its coupling to the panels
 // and the fixed part of the stream function at its nodes. False when canceled.
 bool bind_grid(solve_state& s) {
@@ -488,6 +553,7 @@ bool bind_grid(solve_state& s) {
     s.coupling = &*s.own_coupling;
   }
   s.g2 = s.grid->nodes().size();
+  if (s.held) close_source_flux(s);
   s.psi_fixed = s.grid->onset_psi();
   s.coupling->add_source_stream(s.sigma, s.psi_fixed);
   s.zeta_prime.assign(s.g2, 0.0);
@@ -497,12 +563,12 @@ bool bind_grid(solve_state& s) {
 
 // Stream function at every node: onset, sources, vortices, cell vorticity and
 // (held datum) the continuation beyond the square.
-void node_stream(solve_state& s, const std::vector<double>& zp) {
-  s.grid->vorticity_stream_at_nodes(zp, s.psi, s.cancel);
+void node_stream(solve_state& s) {
+  s.grid->vorticity_stream_at_nodes(s.zeta_used, s.psi, s.cancel);
   if (s.stopped()) return;
   for (std::size_t k = 0; k < s.g2; ++k) s.psi[k] += s.psi_fixed[k];
   s.coupling->add_vortex_stream(s.gamma, s.psi);
-  if (s.held) s.grid->add_continuation_stream_at_nodes(zp, s.psi);
+  if (s.held) s.grid->add_continuation_stream_at_nodes(s.zeta_used, s.psi);
 }
 
 // Velocity of the perturbation vorticity at the control points (the area
@@ -557,7 +623,7 @@ bool iterate(solve_state& s, solve_result& r, const solve_control& control) {
     s.gamma = s.sys.solve_vortices(s.v0, s.sigma, s.extra);
     r.iterations = k;
     if (!s.rotational) break;
-    node_stream(s, s.zeta_used);
+    node_stream(s);
     if (s.stopped()) return false;
     const std::vector<double> zeta_next = carried_vorticity(s);
     {
@@ -680,7 +746,7 @@ bool field_output(solve_state& s, solve_result& r) {
     u[k] += grid.onset_u()[k] + su;
     v[k] += grid.onset_v()[k] + sv;
   }
-  if (!s.rotational) node_stream(s, s.zeta_used);
+  if (!s.rotational) node_stream(s);
   if (s.stopped()) return false;
   grid_field fld;
   fld.n = grid.n();
@@ -698,28 +764,23 @@ bool field_output(solve_state& s, solve_result& r) {
   return true;
 }
 
-}  // namespace
 
-solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_model& onset,
-                   const solve_control& control) {
+// One solve on the case's own grid (parts: the prepared grid for it, or null).
+solve_result solve_on_grid(const airfoil_nodes& shape, const panel_geometry& g, const panel_system& sys,
+                           const solve_case& c, const onset_model& onset, const solve_control& control,
+                           const grid_parts* parts) {
   solve_result r;
-  if (!pa.ready()) {
-    r.status = solve_status::bad_input;
-    r.message = "prepared airfoil is not usable";
-    r.converged = false;
-    return r;
-  }
   // Every long loop below reads the cancel flag; a canceled solve returns
   // at the next check and its partial arrays are never used.
-  solve_state s(c, onset, pa.p_->g, *pa.p_->sys, control.cancel);
-  solve_sources(s);
+  solve_state s(c, onset, g, sys, control.cancel);
   s.rotational = !onset.constant_vorticity();
-  if (pa.p_->grid && same_domain(pa.p_->grid->d, c.grid_domain)) s.parts = pa.p_->grid.get();
-  if ((s.rotational || c.want_field) && !bind_grid(s)) return canceled_result();
-
+  solve_sources(s);
+  s.parts = parts;
   // Which datum the iteration holds: a stated one for parallel headwinds,
   // the inflow edge (VORFLD transport) otherwise.
   s.held = s.rotational && onset.parallel_headwind() && c.datum.kind != datum_kind::inflow_edge;
+  if ((s.rotational || c.want_field) && !bind_grid(s)) return canceled_result();
+
   r.datum_used = s.held || !s.rotational ? c.datum.kind : datum_kind::inflow_edge;
   s.datum_height = c.datum.height;
   if (!iterate(s, r, control)) return canceled_result();
@@ -731,13 +792,76 @@ solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_
   // Boundary layers (and with displacement coupling the coupled surface speed).
   if (c.viscous)
     r.viscous = solve_viscous(s.sys, s.v0, s.extra, r.reference_speed, c.alpha_deg * pi / 180.0, *c.viscous, vs);
-  surface_results(s, pa.p_->shape, vs, r);
+  surface_results(s, shape, vs, r);
   if (c.want_field && s.grid && !field_output(s, r)) return canceled_result();
 
   // Never hand out a NaN: a non-finite coefficient is a numerical failure.
   bool finite = finite_all({r.cl, r.cd, r.cm_le, r.cm_c4, r.u_upstream, r.y_upstream, r.reference_speed});
   for (double x : r.cp) finite = finite && std::isfinite(x);
   if (!finite) {
+    r = solve_result{};
+    r.status = solve_status::singular;
+    r.message = "non-finite result (numerically singular case)";
+    r.converged = false;
+  }
+  return r;
+}
+
+// Richardson extrapolation h -> 0 of the surface solution from the solve r
+// (spacing h) and its companion rc (spacing h_c = ratio h) on the same
+// panels: second order, f_0 = f_h + (f_h - f_hc) / (ratio^2 - 1) for Cp and
+// the surface speed, then the forces from the extrapolated Cp.
+void extrapolate_surface(const panel_geometry& g, double alpha, double ratio, const solve_result& rc,
+                         solve_result& r) {
+  const double w = 1.0 / (ratio * ratio - 1.0);
+  const int n = g.size();
+  Eigen::VectorXd cp(n);
+  for (int i = 0; i < n; ++i) {
+    cp[i] = r.cp[i] + w * (r.cp[i] - rc.cp[i]);
+    r.vs[i] += w * (r.vs[i] - rc.vs[i]);
+    r.cp[i] = cp[i];
+  }
+  r.lower.cp.clear();
+  r.upper.cp.clear();
+  for (int i = g.lower - 1; i >= 0; --i) r.lower.cp.push_back(cp[i]);
+  for (int i = g.lower; i < n; ++i) r.upper.cp.push_back(cp[i]);
+  r.cl_unextrapolated = r.cl;
+  const force_coefficients f = integrate_forces(g, cp, alpha);
+  r.cl = f.cl;
+  r.cd = f.cd;
+  r.cm_le = f.cm_le;
+  r.cm_c4 = f.cm_c4;
+}
+
+}  // namespace
+
+solve_result solve(const prepared_airfoil& pa, const solve_case& c, const onset_model& onset,
+                   const solve_control& control) {
+  if (!pa.ready()) {
+    solve_result r;
+    r.status = solve_status::bad_input;
+    r.message = "prepared airfoil is not usable";
+    r.converged = false;
+    return r;
+  }
+  const prepared_airfoil::impl& p = *pa.p_;
+  const grid_parts* parts = p.grid && same_domain(p.grid->d, c.grid_domain) ? p.grid.get() : nullptr;
+  solve_result r = solve_on_grid(p.shape, p.g, *p.sys, c, onset, control, parts);
+  const bool held = !onset.constant_vorticity() && r.datum_used != datum_kind::inflow_edge;
+  if (!(c.extrapolate_grid && held && !c.viscous && r.status == solve_status::ok &&
+        c.grid_domain.grid >= min_extrapolated_grid))
+    return r;
+  solve_case cc = c;
+  cc.grid_domain = companion_domain(c.grid_domain);
+  cc.want_field = false;
+  const grid_parts* cparts =
+      p.companion && same_domain(p.companion->d, cc.grid_domain) ? p.companion.get() : nullptr;
+  const solve_result rc = solve_on_grid(p.shape, p.g, *p.sys, cc, onset, {nullptr, control.cancel}, cparts);
+  if (rc.status == solve_status::canceled) return canceled_result();
+  if (rc.status != solve_status::ok) return r;  // the solve on the case's grid alone
+  extrapolate_surface(p.g, c.alpha_deg * pi / 180.0,
+                      double(c.grid_domain.grid - 1) / double(cc.grid_domain.grid - 1), rc, r);
+  if (!std::isfinite(r.cl)) {
     r = solve_result{};
     r.status = solve_status::singular;
     r.message = "non-finite result (numerically singular case)";

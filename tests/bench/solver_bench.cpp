@@ -1,10 +1,13 @@
 // Solver benchmarks: the solver's speed targets and scaling.
 //   BM_UniformFullSolve/100      uniform flow, 100 panels, whole solve()   (target <= 1 ms)
 //   BM_AppendixE                 Gaussian jet of Appendix E at the defaults (41 x 41, 100 panels,
-//                                stagnation-height datum, with the companion solve that states
+//                                stagnation-height datum, grid extrapolation with its 21 x 21
+//                                companion, and the half-square companion that states
 //                                cl_uncertainty), to convergence (target <= 50 ms)
 //   BM_AppendixEInflowEdge       the same with the dissertation's inflow-edge datum, no companion
 //   BM_AppendixERefined          the refined study: S 40, G 161, N 400 (target <= 1 s)
+//   BM_RefinedStudy/<jet>        the same refined study for the other jets of test_datum.cpp's
+//                                ConvergedByDefault (a 2 d 1, a 1 d 1, a 1 d 0.5, a 0.1 d 1)
 //   BM_UniformPanels/N           N = 50 .. 800
 //   BM_JetGrid/G                 G = 21 .. 161 (100 panels)
 //   BM_JetPanels/N               N = 50 .. 800 (41 x 41)
@@ -68,6 +71,18 @@ static void BM_AppendixERefined(benchmark::State& state) {
   run(state, c);
 }
 BENCHMARK(BM_AppendixERefined)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+static void BM_RefinedStudy(benchmark::State& state, double amplitude, double width) {
+  solve_case c = jet_case(400, 161);
+  c.onset = gaussian_jet{1.0, amplitude, width};
+  c.grid_domain.size = 40.0;
+  c.estimate_uncertainty = false;
+  run(state, c);
+}
+BENCHMARK_CAPTURE(BM_RefinedStudy, a2_d1, 2.0, 1.0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_RefinedStudy, a1_d1, 1.0, 1.0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_RefinedStudy, a1_d0p5, 1.0, 0.5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_RefinedStudy, a0p1_d1, 0.1, 1.0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 static void BM_UniformPanels(benchmark::State& state) { run(state, uniform_case(static_cast<int>(state.range(0)))); }
 BENCHMARK(BM_UniformPanels)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)->Unit(benchmark::kMillisecond);

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
+#include <string>
 
 #include "shearfoil/solver.hpp"
 #include "shearfoil/solver/rotational.hpp"
@@ -108,21 +110,83 @@ TEST(Datum, AWeakJetDoesNotDependOnTheSquare) {
 }
 
 TEST(Datum, GridConvergesAtSecondOrder) {
-  // A 0.5-chord jet, S = 10, G = 21, 41, 81 (h = 0.5, 0.25, 0.125):
-  // successive differences 0.048 and 0.012 (ratio 4.0).
+  // A 0.5-chord jet, S = 10, G = 41, 81, 161 (h = 0.25, 0.125, 0.0625), each
+  // on its own grid (no extrapolation): successive differences 0.0630 and
+  // 0.0154 (ratio 4.1). This is what the default extrapolation relies on.
   double cl[3];
-  const int grids[3] = {21, 41, 81};
+  const int grids[3] = {41, 81, 161};
   for (int k = 0; k < 3; ++k) {
     solve_case c = jet(1.0, 1.0, 0.5, 10.0, grids[k]);
     c.estimate_uncertainty = false;
+    c.extrapolate_grid = false;
     const solve_result r = solve(c);
     ASSERT_EQ(r.status, solve_status::ok) << r.message;
+    EXPECT_FALSE(r.cl_unextrapolated.has_value());
     cl[k] = r.cl;
   }
   const double ratio = (cl[0] - cl[1]) / (cl[1] - cl[2]);
   EXPECT_GT(ratio, 3.4) << cl[0] << " " << cl[1] << " " << cl[2];
   EXPECT_LT(ratio, 4.8);
 }
+
+TEST(Datum, TheSquareDoesNotMoveTheLiftAtFixedSpacing) {
+  // The 0.5-chord jet at h = 0.25 on S = 10, 20, 40 (G 41, 81, 161), each on
+  // its own grid: 2.22802, 2.23145, 2.23146. Before the panels' net source was
+  // closed (close_source_flux in solve.cpp) this fell 1.6 % per doubling of S:
+  // the stream function's branch cut put other layers' vorticity on every node
+  // across it, along the whole wake.
+  double cl[3];
+  const double sizes[3] = {10.0, 20.0, 40.0};
+  const int grids[3] = {41, 81, 161};
+  for (int k = 0; k < 3; ++k) {
+    solve_case c = jet(1.0, 1.0, 0.5, sizes[k], grids[k]);
+    c.estimate_uncertainty = false;
+    c.extrapolate_grid = false;
+    const solve_result r = solve(c);
+    ASSERT_EQ(r.status, solve_status::ok) << r.message;
+    cl[k] = r.cl;
+  }
+  EXPECT_NEAR(cl[1] / cl[0], 1.0, 2e-3) << cl[0] << " " << cl[1];
+  EXPECT_NEAR(cl[2] / cl[1], 1.0, 1e-4) << cl[1] << " " << cl[2];
+}
+
+namespace {
+struct refinement_case {
+  const char* name;
+  double speed, amplitude, width;
+};
+void PrintTo(const refinement_case& c, std::ostream* os) { *os << c.name; }
+class ConvergedByDefault : public ::testing::TestWithParam<refinement_case> {};
+}  // namespace
+
+TEST_P(ConvergedByDefault, DefaultsWithinHalfAPercentOfTheRefinedStudy) {
+  // Defaults (S 10, G 41, N 100) against the same case refined in grid, domain
+  // and panels (S 40, G 161, N 400), both as a user gets them (extrapolated).
+  // Measured: Appendix E -0.33 %, a 2 d 1 +0.15 %, a 1 d 1 +0.03 %,
+  // a 1 d 0.5 +0.10 %, a 0.1 d 1 -0.19 %. (Not met: a 3 d 0.5, whose refined
+  // iteration does not converge in 100 passes; docs/validation.md.)
+  const refinement_case p = GetParam();
+  solve_case d = jet(p.speed, p.amplitude, p.width);
+  d.estimate_uncertainty = false;
+  solve_case f = jet(p.speed, p.amplitude, p.width, 40.0, 161, 400);
+  f.estimate_uncertainty = false;
+  const solve_result rd = solve(d), rf = solve(f);
+  ASSERT_EQ(rd.status, solve_status::ok) << rd.message;
+  ASSERT_EQ(rf.status, solve_status::ok) << rf.message;
+  ASSERT_TRUE(rd.cl_unextrapolated.has_value());
+  ASSERT_TRUE(rf.cl_unextrapolated.has_value());
+  RecordProperty("cl_default", std::to_string(rd.cl));
+  RecordProperty("cl_refined", std::to_string(rf.cl));
+  EXPECT_NEAR(rd.cl / rf.cl, 1.0, 5e-3) << "default " << rd.cl << " refined " << rf.cl;
+}
+
+INSTANTIATE_TEST_SUITE_P(Jets, ConvergedByDefault,
+                         ::testing::Values(refinement_case{"appendix_e", 3.5, 2.765, 1.0},
+                                           refinement_case{"a2_d1", 1.0, 2.0, 1.0},
+                                           refinement_case{"a1_d1", 1.0, 1.0, 1.0},
+                                           refinement_case{"a1_d0p5", 1.0, 1.0, 0.5},
+                                           refinement_case{"a0p1_d1", 1.0, 0.1, 1.0}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Datum, StatesItsNumericalUncertainty) {
   const solve_result r = solve(jet(1.0, 1.0, 0.5));

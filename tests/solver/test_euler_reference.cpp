@@ -4,14 +4,18 @@
 // 5.8-5.10, a weak jet, and a symmetric airfoil in a symmetric jet. Both use
 // the same datum (the stagnation-height layer wets the body) and the Cl is
 // referred to the same speed, U0. The panel solver runs at its DEFAULT grid,
-// domain and paneling: a user's number must be within 1 % of the reference.
-// The narrow jet (a = 1, d = 0.5) is not listed: the panel solver's default is
-// +1.2 % there (docs/validation.md gives the table for every case).
+// domain and paneling (with its default grid extrapolation), and must be
+// within 1 % of the reference: measured Appendix E -0.28 %, a 2 d 1 -0.15 %,
+// a 1 d 1 -0.12 %, a 0.1 d 1 -0.19 %, the symmetric airfoil at 4 deg +0.98 %
+// (its G 21 companion is not yet in the asymptotic range: +0.51 % on the
+// case's own grid). The narrow jet (a = 1, d = 0.5) is not
+// listed: the panel solver's default is +1.5 % there, and +1.4 % refined to
+// S 40, G 161, N 400 at the same spacing (docs/validation.md).
 //
 // Reference accuracy (docs/validation.md): the grid used here (512 Fourier
 // nodes, 48 radial intervals, outer radius 50 chords) is within 1e-4 of the
 // converged lift (1024 x 64 at 100 chords, and 2048 x 96 at 300 chords), so
-// the 1 % tolerance is the panel solver's own.
+// the tolerance is the panel solver's own.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -168,6 +168,12 @@ struct solve_case {
   // the numerical uncertainty of Cl (rotational onsets, solve(case) only).
   bool estimate_uncertainty = true;
   bool want_field = false;  // return the grid fields of the rotational iteration
+  // Rotational iterations held by a stated datum converge at second order in
+  // the grid spacing h: the result is the Richardson extrapolation h -> 0 of
+  // the solve and a companion on the same square with (G - 1)/2 + 1 nodes per
+  // side (Cp per panel, then the forces). Not for the inflow-edge transport
+  // (drafts, the dissertation's datum), viscous cases or G < 9.
+  bool extrapolate_grid = true;
   std::optional<viscous_options> viscous;  // boundary layers and drag; empty: inviscid
 };
 
@@ -233,6 +239,9 @@ struct solve_result {
   // irrotational onsets, prepared-airfoil solves (polars, flights) and when
   // no companion could be solved.
   std::optional<double> cl_uncertainty;
+  // The Cl of the solve on the case's own grid when the result is the grid
+  // extrapolation (solve_case::extrapolate_grid), absent otherwise.
+  std::optional<double> cl_unextrapolated;
 
   // Per panel, in solver order (trailing edge -> lower -> leading edge ->
   // upper -> trailing edge). x, y are control points; nodes has N + 1 points.
