@@ -230,14 +230,13 @@ struct solve_result {
   datum_kind datum_used = datum_kind::stagnation_height;
   double datum_height = 0.0;
 
-  // Numerical uncertainty of Cl for rotational onsets: the larger change of
-  // Cl to two companion solves, (a) a grid of half the resolution ((G - 1)/2
-  // + 1 nodes per side, same square) with half the panels, (b) for headwinds,
-  // half the square at the same spacing. The grid error converges at about
-  // second order and the square's at about first, so this is of the order of
-  // the error left by the grid, the panels and the square. Absent for
-  // irrotational onsets, prepared-airfoil solves (polars, flights) and when
-  // no companion could be solved.
+  // Numerical uncertainty of Cl for rotational onsets: the larger of (a) the
+  // size of the grid extrapolation's correction (solve_case::extrapolate_grid)
+  // or, unextrapolated, the change to a grid of half the resolution with half
+  // the panels, and (b) for headwinds, the change to half the square at the
+  // same spacing (compared on the case's own grid). Absent for irrotational
+  // onsets, prepared-airfoil solves (polars, flights) and when no companion
+  // could be solved.
   std::optional<double> cl_uncertainty;
   // The Cl of the solve on the case's own grid when the result is the grid
   // extrapolation (solve_case::extrapolate_grid), absent otherwise.
