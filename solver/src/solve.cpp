@@ -791,7 +791,8 @@ solve_result solve_on_grid(const airfoil_nodes& shape, const panel_geometry& g, 
   upstream_reference(s, vs, r);
   // Boundary layers (and with displacement coupling the coupled surface speed).
   if (c.viscous)
-    r.viscous = solve_viscous(s.sys, s.v0, s.extra, r.reference_speed, c.alpha_deg * pi / 180.0, *c.viscous, vs);
+    r.viscous = solve_viscous(s.sys, s.v0, s.extra, r.reference_speed, c.alpha_deg * pi / 180.0, *c.viscous, vs,
+                              [&onset](vec2 p) { return onset.velocity(p); });
   surface_results(s, shape, vs, r);
   if (c.want_field && s.grid && !field_output(s, r)) return canceled_result();
 
