@@ -59,7 +59,21 @@ struct coordinates {
   std::vector<vec2> points;
 };
 
-using airfoil = std::variant<naca4, joukowski, coordinates>;
+// NACA 5-digit section "LPQTT" (Abbott & von Doenhoff 1959, sec. 6.6):
+// design lift coefficient 3L/20, maximum camber near x = P/20, Q = 0 for the
+// standard mean line, 1 for the reflexed one, thickness TT/100 with the
+// 4-digit thickness distribution (and its trailing-edge choice). The standard
+// family is P = 1..5 ("210" to "250"), the reflexed P = 2..5 ("221" to
+// "251"), both for any L = 1..9 (the mean line scales with the design lift).
+struct naca5 {
+  int design_lift = 2;      // L: design Cl = 0.15 L
+  int camber_position = 3;  // P: maximum camber near x = 0.05 P
+  bool reflexed = false;    // Q = 1
+  double thickness = 0.12;  // t, fraction of chord
+  naca_trailing_edge trailing_edge = naca_trailing_edge::standard_closed;
+};
+
+using airfoil = std::variant<naca4, joukowski, coordinates, naca5>;
 
 // Panels on each surface; their sum is the panel count N (even in the seed's
 // default of N/2 each, but any split such as 29 upper / 19 lower is allowed).
@@ -168,6 +182,12 @@ struct solve_case {
   // the numerical uncertainty of Cl (rotational onsets, solve(case) only).
   bool estimate_uncertainty = true;
   bool want_field = false;  // return the grid fields of the rotational iteration
+  // Rotational iterations held by a stated datum converge at second order in
+  // the grid spacing h: the result is the Richardson extrapolation h -> 0 of
+  // the solve and a companion on the same square with (G - 1)/2 + 1 nodes per
+  // side (Cp per panel, then the forces). Not for the inflow-edge transport
+  // (drafts, the dissertation's datum), viscous cases or G < 9.
+  bool extrapolate_grid = true;
   std::optional<viscous_options> viscous;  // boundary layers and drag; empty: inviscid
 };
 
@@ -224,15 +244,17 @@ struct solve_result {
   datum_kind datum_used = datum_kind::stagnation_height;
   double datum_height = 0.0;
 
-  // Numerical uncertainty of Cl for rotational onsets: the larger change of
-  // Cl to two companion solves, (a) a grid of half the resolution ((G - 1)/2
-  // + 1 nodes per side, same square) with half the panels, (b) for headwinds,
-  // half the square at the same spacing. The grid error converges at about
-  // second order and the square's at about first, so this is of the order of
-  // the error left by the grid, the panels and the square. Absent for
-  // irrotational onsets, prepared-airfoil solves (polars, flights) and when
-  // no companion could be solved.
+  // Numerical uncertainty of Cl for rotational onsets: the larger of (a) the
+  // size of the grid extrapolation's correction (solve_case::extrapolate_grid)
+  // or, unextrapolated, the change to a grid of half the resolution with half
+  // the panels, and (b) for headwinds, the change to half the square at the
+  // same spacing (compared on the case's own grid). Absent for irrotational
+  // onsets, prepared-airfoil solves (polars, flights) and when no companion
+  // could be solved.
   std::optional<double> cl_uncertainty;
+  // The Cl of the solve on the case's own grid when the result is the grid
+  // extrapolation (solve_case::extrapolate_grid), absent otherwise.
+  std::optional<double> cl_unextrapolated;
 
   // Per panel, in solver order (trailing edge -> lower -> leading edge ->
   // upper -> trailing edge). x, y are control points; nodes has N + 1 points.
