@@ -19,12 +19,28 @@ endif()
 # CONFIGURE_DEPENDS) picks up a file the page or the schemas add.
 file(GLOB_RECURSE SHEARFOIL_ASSET_FILES CONFIGURE_DEPENDS
      "${PROJECT_SOURCE_DIR}/web/*" "${PROJECT_SOURCE_DIR}/schema/*")
+# The validator compiles copies of the two schemas without their descriptions
+# (validation/*.schema.json among the assets; see contract/strip_schema.cpp).
+add_executable(shearfoil_strip_schema contract/strip_schema.cpp)
+target_link_libraries(shearfoil_strip_schema PRIVATE nlohmann_json::nlohmann_json)
+set(SHEARFOIL_VALIDATION_DIR "${CMAKE_CURRENT_BINARY_DIR}/validation")
+set(SHEARFOIL_VALIDATION_SCHEMAS "")
+foreach(s case result)
+  set(out "${SHEARFOIL_VALIDATION_DIR}/${s}.schema.json")
+  add_custom_command(
+    OUTPUT "${out}"
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${SHEARFOIL_VALIDATION_DIR}"
+    COMMAND shearfoil_strip_schema "${PROJECT_SOURCE_DIR}/schema/${s}.schema.json" "${out}"
+    DEPENDS shearfoil_strip_schema "${PROJECT_SOURCE_DIR}/schema/${s}.schema.json"
+    COMMENT "Stripping the descriptions of schema/${s}.schema.json for the validator")
+  list(APPEND SHEARFOIL_VALIDATION_SCHEMAS "${out}")
+endforeach()
 set(SHEARFOIL_ASSETS_CPP "${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp")
 add_custom_command(
   OUTPUT "${SHEARFOIL_ASSETS_CPP}"
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${SHEARFOIL_ASSETS_CPP}
-          -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
-  DEPENDS ${SHEARFOIL_ASSET_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
+          -DGENERATED=${CMAKE_CURRENT_BINARY_DIR} -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
+  DEPENDS ${SHEARFOIL_ASSET_FILES} ${SHEARFOIL_VALIDATION_SCHEMAS} "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
   COMMENT "Embedding web/ and schema/")
 
 add_library(shearfoil_contract STATIC
@@ -98,4 +114,13 @@ add_executable(shearfoil
   cli/wind_field_command.cpp)
 target_link_libraries(shearfoil PRIVATE shearfoil_contract shearfoil_cp_output)
 add_dependencies(shearfoil shearfoil_serve)
+# A static `shearfoil`: one `solve` is a whole process, and a dynamically linked
+# one spends about as many instructions in the loader (mapping and relocating
+# libstdc++, libm, libgcc_s, libc) as in its own start-up. It uses nothing that
+# static glibc cannot do (no name service, no dlopen). Off with the sanitizers
+# (their runtimes are shared libraries).
+option(SHEARFOIL_STATIC_CLI "Link the shearfoil command line statically (no dynamic loader at start-up)" ON)
+if(SHEARFOIL_STATIC_CLI AND NOT SHEARFOIL_SANITIZE)
+  target_link_options(shearfoil PRIVATE -static)
+endif()
 target_compile_definitions(shearfoil PRIVATE SHEARFOIL_VERSION="${PROJECT_VERSION}")

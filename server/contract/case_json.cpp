@@ -244,7 +244,7 @@ std::pair<std::string, std::string> split_solver_message(const std::string& m) {
 // The wind_field onset of a schema-valid, default-filled case: fills the
 // unit-dependent defaults into `onset` (the normalized onset) and builds the
 // SI wind model. Appends errors (at /onset/...) instead when it cannot.
-std::optional<wind_onset> check_wind_onset(json& onset, const windfield_resolver& resolver, std::vector<diag>& out) {
+std::optional<wind_onset> check_wind_onset(json& onset, const wind_field_resolver& resolver, std::vector<diag>& out) {
   wind_onset w;
   const json& units = onset.at("units");
   w.length_name = units.at("length").get<std::string>();
@@ -407,7 +407,7 @@ const char* to_string(case_kind kind) {
   return "single";
 }
 
-parsed_case parse_case(const json& submitted, const windfield_resolver& resolver) {
+parsed_case parse_case(const json& submitted, const wind_field_resolver& resolver) {
   parsed_case result;
   const json document = integral_floats_as_integers(submitted);
   std::vector<diag> diags = detail::explain_case(document);

@@ -72,13 +72,13 @@ struct parsed_case {
 // normalized it (the keys "id", "created_at", "links" and the metadata
 // "x_max", "z_max" may be present too), or nullopt when there is no such id.
 // Called at most once per parse.
-using windfield_resolver = std::function<std::optional<nlohmann::json>(const std::string& id)>;
+using wind_field_resolver = std::function<std::optional<nlohmann::json>(const std::string& id)>;
 
 // Validates against the case schema and converts. Never throws for bad input
 // (any JSON value is acceptable input); errors come one per failing field,
 // at most 100. Safe to call from several threads at once. Without a resolver
 // a stored wind field is an error at /onset/field/id ("stored wind fields need
 // the service"); the normalized case keeps {"type": "stored", "id"}.
-parsed_case parse_case(const nlohmann::json& document, const windfield_resolver& resolver = {});
+parsed_case parse_case(const nlohmann::json& document, const wind_field_resolver& resolver = {});
 
 }  // namespace shearfoil::contract

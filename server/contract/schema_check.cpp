@@ -3,8 +3,9 @@
 // document's schema defaults.
 //
 // This is the only translation unit that includes valijson (it compiles
-// slowly). The schemas are the embedded assets schema/case.schema.json and
-// schema/result.schema.json, parsed once per process into immutable objects
+// slowly). The schemas are schema/case.schema.json and schema/result.schema.json
+// as embedded for validation (validation/*.schema.json: without their
+// descriptions, see strip_schema.cpp), parsed once per process into immutable objects
 // (function-local statics, so first use from several threads is safe); each
 // validation builds its own valijson::Validator, whose regex cache is the
 // only mutable state.
@@ -149,9 +150,12 @@ struct schema_ref {
 // schema's JSON, so messages list every alternative.
 class schema_set {
  public:
+  // Reads the validator's copy of the schema ("validation/case.schema.json",
+  // embedded by the build: the schema without its descriptions, about a third
+  // of the bytes to parse). Rules and defaults need no description.
   explicit schema_set(std::string_view asset_path) {
-    auto text = find_asset(asset_path);
-    if (!text) throw std::runtime_error("embedded schema not found: " + std::string(asset_path));
+    auto text = find_asset(validation_copy(asset_path));
+    if (!text) throw std::runtime_error("embedded schema not found: " + validation_copy(asset_path));
     doc_ = json::parse(*text);  // a build bug if this throws
     collect_lazy(doc_, "", {});
     if (lazy_.empty()) {
@@ -214,6 +218,12 @@ class schema_set {
   schema_ref root_ref() const { return resolve(doc_, ""); }
 
  private:
+  // "schema/case.schema.json" -> "validation/case.schema.json".
+  static std::string validation_copy(std::string_view asset_path) {
+    const auto slash = asset_path.rfind('/');
+    return "validation/" + std::string(asset_path.substr(slash == std::string_view::npos ? 0 : slash + 1));
+  }
+
   // A lazy part: at document path `path`, either the property `property`
   // (discriminator empty) or a oneOf branch chosen by "type": discriminator.
   struct lazy_part {
@@ -779,10 +789,15 @@ std::vector<field_error> to_field_errors(const std::vector<diag>& diags) {
   return out;
 }
 
+// Valid documents (nearly every one) take the cheap path: one validation that
+// stops at the first failure and collects nothing. Only a document that fails
+// is validated again with the error list and explained.
 std::vector<diag> explain_document(const schema_set& s, const json& document) {
   std::vector<diag> diags;
   try {
-    explainer(s).explain(s.root_for(document), s.root_ref(), document, {}, diags);
+    const valijson::Schema& root = s.root_for(document);
+    if (validates(root, document)) return diags;
+    explainer(s).explain(root, s.root_ref(), document, {}, diags);
   } catch (const std::exception& e) {
     // valijson is not expected to throw on any document; if it does, the
     // document is still rejected, with the reason.

@@ -23,7 +23,7 @@ namespace shearfoil::server {
 using contract::field_error;
 using contract::parse_case;
 using contract::parsed_case;
-using contract::windfield_resolver;
+using contract::wind_field_resolver;
 using httplib::Request;
 using httplib::Response;
 
@@ -78,7 +78,7 @@ struct request_resolver {
   job_store& store;
   std::map<std::string, std::pair<std::optional<nlohmann::json>, std::size_t>> seen = {};
   std::size_t bytes = 0;
-  windfield_resolver get() {
+  wind_field_resolver get() {
     return [this](const std::string& id) -> std::optional<nlohmann::json> {
       auto it = seen.find(id);
       if (it == seen.end()) {
@@ -243,7 +243,10 @@ void submit_batch(const route_call& call) {
   jobs.reserve(doc->size());
   request_resolver fields{c.store};
   for (std::size_t i = 0; i < doc->size(); ++i) {
-    const std::string prefix = "/" + std::to_string(i);
+    // Appended, not "/" + std::to_string(i): GCC 12 reports a false
+    // -Wrestrict for operator+(const char*, std::string&&) (GCC bug 105329).
+    std::string prefix = "/";
+    prefix += std::to_string(i);
     fields.bytes = 0;
     parsed_case parsed = parse_case((*doc)[i], fields.get());
     for (auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.message});

@@ -92,7 +92,7 @@ void post_wind_field(const route_call& call) {
     validation_problem(res, errors, "the wind field", "Invalid wind field");
     return;
   }
-  auto meta = windfield_meta_of(parsed.normalized);
+  auto meta = wind_field_meta_of(parsed.normalized);
   if (!meta) {
     write_problem(res, {500, "internal-error", "Internal error", "the normalized wind field lacks its grid"});
     return;
@@ -100,8 +100,8 @@ void post_wind_field(const route_call& call) {
   for (const char* added : {"id", "created_at", "links"}) parsed.normalized.erase(added);
   const auto stored = c.store.insert_windfield(
       *meta, parsed.normalized.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  res.set_header("Location", "/v1/windfields/" + windfield_id_text(stored.id));
-  send_json(res, 201, windfield_meta_json(stored));
+  res.set_header("Location", "/v1/windfields/" + wind_field_id_text(stored.id));
+  send_json(res, 201, wind_field_meta_json(stored));
 }
 
 void list_wind_fields(const route_call& call) {
@@ -119,7 +119,7 @@ void list_wind_fields(const route_call& call) {
   }
   auto page = c.store.list_windfields(limit, offset);
   nlohmann::json items = nlohmann::json::array();
-  for (auto& m : page.items) items.push_back(windfield_meta_json(m));
+  for (auto& m : page.items) items.push_back(wind_field_meta_json(m));
   nlohmann::json body = {{"items", std::move(items)}, {"total", page.total}, {"limit", limit}, {"offset", offset}};
   if (offset + static_cast<std::int64_t>(page.items.size()) < page.total) body["next_offset"] = offset + limit;
   send_json(res, 200, body);
@@ -127,7 +127,7 @@ void list_wind_fields(const route_call& call) {
 
 void get_wind_field(const route_call& call) {
   const auto& [c, req, res, id_text] = call;
-  auto id = parse_windfield_id(id_text);
+  auto id = parse_wind_field_id(id_text);
   auto record = id ? c.store.get_windfield(*id, true) : std::nullopt;
   if (!record) {
     write_problem(res, {404, "windfield-not-found", "Wind field not found",
@@ -135,7 +135,7 @@ void get_wind_field(const route_call& call) {
     return;
   }
   res.status = 200;
-  res.set_content(windfield_document_text(*record), "application/json");
+  res.set_content(wind_field_document_text(*record), "application/json");
 }
 
 }  // namespace

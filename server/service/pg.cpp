@@ -127,7 +127,10 @@ void connection::exec(const char* sql) {
 result connection::run(const char* sql, const params& p) {
   auto it = prepared_.find(sql);
   if (it == prepared_.end()) {
-    std::string name = "s" + std::to_string(prepared_.size());
+    // Appended, not "s" + std::to_string(...): GCC 12 reports a false
+    // -Wrestrict for operator+(const char*, std::string&&) (GCC bug 105329).
+    std::string name = "s";
+    name += std::to_string(prepared_.size());
     PGresult* r = PQprepare(conn_, name.c_str(), sql, 0, nullptr);
     if (!r || PQresultStatus(r) != PGRES_COMMAND_OK) fail(r, std::string("prepare ") + std::string(sql).substr(0, 60));
     PQclear(r);

@@ -11,9 +11,9 @@ namespace {
 constexpr std::string_view id_prefix = "wf_";
 }
 
-std::string windfield_id_text(std::int64_t id) { return std::string(id_prefix) + std::to_string(id); }
+std::string wind_field_id_text(std::int64_t id) { return std::string(id_prefix) + std::to_string(id); }
 
-std::optional<std::int64_t> parse_windfield_id(std::string_view text) {
+std::optional<std::int64_t> parse_wind_field_id(std::string_view text) {
   if (!text.starts_with(id_prefix)) return std::nullopt;
   text.remove_prefix(id_prefix.size());
   if (text.empty() || text.size() > 18 || text[0] == '0') return std::nullopt;
@@ -23,7 +23,7 @@ std::optional<std::int64_t> parse_windfield_id(std::string_view text) {
   return v;
 }
 
-std::optional<windfield_meta> windfield_meta_of(const nlohmann::json& doc) {
+std::optional<windfield_meta> wind_field_meta_of(const nlohmann::json& doc) {
   if (!doc.is_object()) return std::nullopt;
   windfield_meta m;
   auto number = [&](const char* key, double& out) {
@@ -49,8 +49,8 @@ std::optional<windfield_meta> windfield_meta_of(const nlohmann::json& doc) {
   return m;
 }
 
-nlohmann::json windfield_meta_json(const windfield_meta& m) {
-  const std::string id = windfield_id_text(m.id);
+nlohmann::json wind_field_meta_json(const windfield_meta& m) {
+  const std::string id = wind_field_id_text(m.id);
   return {{"id", id},
           {"name", m.name},
           {"units", {{"length", m.length_unit}, {"speed", m.speed_unit}}},
@@ -67,8 +67,8 @@ nlohmann::json windfield_meta_json(const windfield_meta& m) {
           {"links", {{"self", "/v1/windfields/" + id}}}};
 }
 
-std::string windfield_document_text(const windfield_record& r) {
-  const std::string id = windfield_id_text(r.meta.id);
+std::string wind_field_document_text(const windfield_record& r) {
+  const std::string id = wind_field_id_text(r.meta.id);
   nlohmann::json added = {{"id", id},
                           {"created_at", iso_time_ms(r.meta.created_ms)},
                           {"links", {{"self", "/v1/windfields/" + id}}}};
@@ -82,9 +82,9 @@ std::string windfield_document_text(const windfield_record& r) {
   return head + "," + doc.substr(open + 1);
 }
 
-contract::windfield_resolver store_resolver(job_store& store, std::size_t* bytes) {
+contract::wind_field_resolver store_resolver(job_store& store, std::size_t* bytes) {
   return [&store, bytes](const std::string& id_text) -> std::optional<nlohmann::json> {
-    auto id = parse_windfield_id(id_text);
+    auto id = parse_wind_field_id(id_text);
     if (!id) return std::nullopt;
     auto record = store.get_windfield(*id, true);
     if (!record) return std::nullopt;

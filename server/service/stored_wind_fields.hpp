@@ -19,25 +19,25 @@
 
 namespace shearfoil::server {
 
-std::string windfield_id_text(std::int64_t id);                      // 7 -> "wf_7"
-std::optional<std::int64_t> parse_windfield_id(std::string_view text);  // "wf_7" -> 7; else nullopt
+std::string wind_field_id_text(std::int64_t id);                        // 7 -> "wf_7"
+std::optional<std::int64_t> parse_wind_field_id(std::string_view text);  // "wf_7" -> 7; else nullopt
 
 // The metadata columns of a normalized wind-field document (name, units, grid);
 // nullopt when the document lacks one of them (which the contract never emits).
-std::optional<windfield_meta> windfield_meta_of(const nlohmann::json& normalized);
+std::optional<windfield_meta> wind_field_meta_of(const nlohmann::json& normalized);
 
 // {id, name, units{length, speed}, nx, nz, nodes, x0, z0, dx, dz, x_max, z_max,
 //  created_at, links{self}}; positions in the field's own length unit.
-nlohmann::json windfield_meta_json(const windfield_meta& meta);
+nlohmann::json wind_field_meta_json(const windfield_meta& meta);
 
 // The body of GET /v1/windfields/{id}: the stored document with id,
 // created_at and links added, spliced as text (a 250000-node document is
 // about 10 MB, which is not worth parsing to add three members).
-std::string windfield_document_text(const windfield_record& record);
+std::string wind_field_document_text(const windfield_record& record);
 
 // A resolver reading the store: the stored document of an id, parsed, or
 // nullopt for an unknown or malformed id. `bytes`, when given, accumulates the
 // size of the documents it returned (a rough cost of the parsed case).
-contract::windfield_resolver store_resolver(job_store& store, std::size_t* bytes = nullptr);
+contract::wind_field_resolver store_resolver(job_store& store, std::size_t* bytes = nullptr);
 
 }  // namespace shearfoil::server

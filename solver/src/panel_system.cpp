@@ -24,7 +24,8 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle)
   // the trailing edge (shear), that mode is excited and grows without bound as
   // the panels are refined. Its two rows carry the same information, so the
   // last one is replaced by sigma_1 = sigma_N (the symmetric sources a cusp
-  // needs). See the closing note of the solver issue.
+  // needs); tests/solver/test_cp_smoothness.cpp and the cusped Joukowski
+  // cases of test_exact_solutions.cpp converge with it.
   Eigen::MatrixXd S = m_.In;
   const double te_angle = std::abs(std::remainder(g.theta[0] - g.theta[n - 1] - std::numbers::pi, 2.0 * std::numbers::pi));
   cusped_ = te_angle < cusp_angle;

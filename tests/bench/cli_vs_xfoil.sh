@@ -8,20 +8,24 @@
 # (children's CPU included); the per-run mean is printed. Prints numbers, asserts
 # nothing (speed is never a test). Needs xfoil and gcc (see the XFOIL notes:
 # Debian's build traps FP exceptions, a preloaded shim disables that).
-# usage: tests/bench/cli_vs_xfoil.sh [path/to/shearfoil] [path/to/xfoil-shim-dir]
+# usage: tests/bench/cli_vs_xfoil.sh [path/to/shearfoil] [dir of nofpe.c|.cpp and nofpe.map,
+#        default tests/support/xfoil]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 exe="${1:-$root/build/server/shearfoil}"
-shim_src="${2:-${SHEARFOIL_XFOIL_SHIM_DIR:-}}"
+shim_src="${2:-${SHEARFOIL_XFOIL_SHIM_DIR:-$root/tests/support/xfoil}}"
 repeats="${REPEATS:-20}"
 command -v xfoil >/dev/null || { echo "cli_vs_xfoil: xfoil not installed (apt-get install xfoil)" >&2; exit 2; }
 [[ -x "$exe" ]] || { echo "cli_vs_xfoil: $exe not built" >&2; exit 2; }
-[[ -n "$shim_src" && -f "$shim_src/nofpe.c" ]] || {
-  echo "cli_vs_xfoil: pass the directory holding nofpe.c and nofpe.map (XFOIL notes)" >&2; exit 2; }
+shim=""
+for f in "$shim_src/nofpe.c" "$shim_src/nofpe.cpp"; do [[ -f "$f" ]] && { shim="$f"; break; }; done
+[[ -n "$shim" && -f "$shim_src/nofpe.map" ]] || {
+  echo "cli_vs_xfoil: $shim_src holds no nofpe.c (or .cpp) and nofpe.map (the XFOIL shim)" >&2; exit 2; }
 
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-gcc -O2 -shared -fPIC -Wl,--version-script="$shim_src/nofpe.map" -o "$work/libnofpe.so" "$shim_src/nofpe.c"
+c++ -x "$([[ $shim == *.c ]] && echo c || echo c++)" -O2 -shared -fPIC -Wl,--version-script="$shim_src/nofpe.map" \
+  -o "$work/libnofpe.so" "$shim"
 
 cat > "$work/point.json" <<'JSON'
 {"airfoil": {"type": "naca4", "code": "2412"}, "panels": 160, "alpha_deg": 4,
@@ -32,12 +36,16 @@ cat > "$work/polar.json" <<'JSON'
  "onset": {"type": "uniform", "speed": 1.0},
  "sweep": {"type": "polar", "alpha_deg": {"from": -4.95, "to": 4.95, "step": 0.1}}}
 JSON
-# XFOIL: graphics off, NACA 2412, inviscid OPER, accumulate the polar, then leave.
-xfoil_script() { printf 'PLOP\nG F\n\nNACA 2412\nOPER\nPACC\n%s\n\n%s\n\nQUIT\n' "$1" "$2"; }
-xfoil_script "$work/p.pol" "ALFA 4" > "$work/point.inp"
-xfoil_script "$work/p.pol" "ASEQ -4.95 4.95 0.1" > "$work/polar.inp"
+# XFOIL: graphics off, NACA 2412, inviscid OPER, then leave. The timed runs
+# print their results on stdout (as shearfoil does); the sanity runs also
+# accumulate the polar in a file (PACC) to read CL and count the rows.
+xfoil_script() { printf 'PLOP\nG F\n\nNACA 2412\nOPER\n%b%s\n\nQUIT\n' "$1" "$2"; }
+xfoil_script "" "ALFA 4" > "$work/point.inp"
+xfoil_script "" "ASEQ -4.95 4.95 0.1" > "$work/polar.inp"
+xfoil_script "PACC\n$work/p.pol\n\n" "ALFA 4" > "$work/point-pacc.inp"
+xfoil_script "PACC\n$work/p.pol\n\n" "ASEQ -4.95 4.95 0.1" > "$work/polar-pacc.inp"
 
-run_xfoil() { rm -f "$work/p.pol"; LD_PRELOAD="$work/libnofpe.so" xfoil < "$work/$1.inp" > /dev/null 2>&1; }
+run_xfoil() { LD_PRELOAD="$work/libnofpe.so" xfoil < "$work/$1.inp" > /dev/null 2>&1; }
 run_shearfoil() { "$exe" solve "$work/$1.json" > /dev/null 2>&1; }
 
 # cpu_ms FUNCTION ARG: mean CPU milliseconds (user + system) per run.
@@ -48,10 +56,10 @@ cpu_ms() {
 }
 
 # Sanity: both produce the point (and XFOIL's polar has its 100 rows).
-run_shearfoil point; run_xfoil point
+run_shearfoil point; rm -f "$work/p.pol"; run_xfoil point-pacc
 cl_x=$(awk 'f && NF >= 3 { print $2; exit } /^ *-----/ { f = 1 }' "$work/p.pol")
 cl_s=$("$exe" solve "$work/point.json" | sed -n 's/.*"cl":\([-0-9.e+]*\).*/\1/p' | head -n 1)
-run_xfoil polar
+rm -f "$work/p.pol"; run_xfoil polar-pacc
 rows_x=$(awk 'f && NF >= 3 { n++ } /^ *-----/ { f = 1 } END { print n + 0 }' "$work/p.pol")
 
 printf 'NACA 2412, 160 panels, inviscid; CL at 4 deg: shearfoil %s, XFOIL %s; XFOIL polar rows: %s\n' \

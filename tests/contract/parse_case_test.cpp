@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
+#include <string>
 #include <thread>
 #include <variant>
 
+#include "contract/assets.hpp"
 #include "contract/case_json.hpp"
 #include "contract/cases.hpp"
 #include "contract/schema_check.hpp"
@@ -447,3 +450,33 @@ TEST(ParseCase, SafeFromSeveralThreads) {
 
 }  // namespace
 }  // namespace shearfoil::contract_test
+
+// The validator compiles the build's copies of the schemas without their
+// descriptions (validation/*.schema.json): each is the schema as written with
+// exactly its string-valued "description" members removed, and it is the
+// smaller by at least the bytes of those descriptions.
+TEST(SchemaCheck, ValidatesAgainstTheSchemasLessTheirDescriptions) {
+  for (const std::string name : {"case", "result"}) {
+    auto written = contract::find_asset("schema/" + name + ".schema.json");
+    auto copy = contract::find_asset("validation/" + name + ".schema.json");
+    ASSERT_TRUE(written && copy) << name;
+    json expected = json::parse(*written);
+    std::size_t description_bytes = 0;
+    std::function<void(json&)> strip = [&](json& node) {
+      if (node.is_object()) {
+        auto it = node.find("description");
+        if (it != node.end() && it->is_string()) {
+          description_bytes += it->get<std::string>().size();
+          node.erase(it);
+        }
+        for (auto& [key, value] : node.items()) strip(value);
+      } else if (node.is_array()) {
+        for (auto& value : node) strip(value);
+      }
+    };
+    strip(expected);
+    EXPECT_GT(description_bytes, 0u) << name;
+    EXPECT_EQ(json::parse(*copy), expected) << name;
+    EXPECT_LE(copy->size() + description_bytes, written->size()) << name;
+  }
+}

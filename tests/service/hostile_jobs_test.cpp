@@ -14,7 +14,7 @@ namespace {
 using contract::estimate_cost;
 using contract::parse_case;
 
-// The 300-byte case: 2000 panels, a 321 grid, a jet of width 0.01,
+// A 300-byte case that asks for hours of work: 2000 panels, a 321 grid, a jet of width 0.01,
 // 1000 iterations to an unreachable tolerance (about 8 hours of one worker).
 json heavy_case() {
   return {{"airfoil", {{"type", "naca4"}, {"code", "2412"}}},
@@ -129,7 +129,7 @@ TEST(HostileJobs, CancelStopsTheSolverInsideItsSetUpAndItsIterationsWithin200ms)
     latencies.push_back(cancel_latency(c, id));
   }
   std::sort(latencies.begin(), latencies.end());
-  // NOT YET the 0.2 s: since the merge of the solver's new onset
+  // Not yet the 0.2 s the iterations meet: since the merge of the solver's new onset
   // set-up a 321-grid set-up cancel takes 0.3-0.5 s here (a set-up step does
   // not read the flag); the iterations below meet 0.2 s. Bound as measured.
   EXPECT_LT(latencies[2], 0.6) << "median of " << latencies[0] << ", " << latencies[1] << ", " << latencies[2]

@@ -353,11 +353,11 @@ TEST(SweepPlot, APolarAndOddInputStayValidXml) {
 }
 
 TEST(WindFieldIds, RoundTripAndRejectEverythingElse) {
-  EXPECT_EQ(windfield_id_text(7), "wf_7");
-  EXPECT_EQ(parse_windfield_id("wf_7"), 7);
-  EXPECT_EQ(parse_windfield_id("wf_123456789"), 123456789);
+  EXPECT_EQ(wind_field_id_text(7), "wf_7");
+  EXPECT_EQ(parse_wind_field_id("wf_7"), 7);
+  EXPECT_EQ(parse_wind_field_id("wf_123456789"), 123456789);
   for (const char* bad : {"", "7", "wf_", "wf_0", "wf_07", "wf_-1", "wf_1x", "WF_1", "wf_99999999999999999999"})
-    EXPECT_FALSE(parse_windfield_id(bad)) << bad;
+    EXPECT_FALSE(parse_wind_field_id(bad)) << bad;
 }
 
 TEST(WindFieldDocuments, GetAddsIdCreatedAtAndLinksToTheStoredText) {
@@ -365,23 +365,23 @@ TEST(WindFieldDocuments, GetAddsIdCreatedAtAndLinksToTheStoredText) {
   r.meta.id = 3;
   r.meta.created_ms = 1700000000000;
   r.document_json = R"({"dx":1.0,"u":[1,2]})";
-  auto doc = json::parse(windfield_document_text(r));
+  auto doc = json::parse(wind_field_document_text(r));
   EXPECT_EQ(doc["id"], "wf_3");
   EXPECT_EQ(doc["links"]["self"], "/v1/windfields/wf_3");
   EXPECT_TRUE(doc["created_at"].is_string());
   EXPECT_EQ(doc["u"], json({1, 2}));
   r.document_json = "{}";
-  EXPECT_EQ(json::parse(windfield_document_text(r))["id"], "wf_3");
-  auto meta = windfield_meta_of(json{{"name", "n"}, {"units", {{"length", "ft"}, {"speed", "kt"}}}, {"x0", -1},
+  EXPECT_EQ(json::parse(wind_field_document_text(r))["id"], "wf_3");
+  auto meta = wind_field_meta_of(json{{"name", "n"}, {"units", {{"length", "ft"}, {"speed", "kt"}}}, {"x0", -1},
                                      {"z0", 0}, {"dx", 0.5}, {"dz", 2}, {"nx", 5}, {"nz", 3}});
   ASSERT_TRUE(meta);
   meta->id = 1;
-  auto j = windfield_meta_json(*meta);
+  auto j = wind_field_meta_json(*meta);
   EXPECT_DOUBLE_EQ(j["x_max"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["z_max"].get<double>(), 4.0);
   EXPECT_EQ(j["nodes"], 15);
   EXPECT_EQ(j["units"]["speed"], "kt");
-  EXPECT_FALSE(windfield_meta_of(json{{"nx", 2}}));
+  EXPECT_FALSE(wind_field_meta_of(json{{"nx", 2}}));
 }
 
 TEST(Logging, EveryLineIsOneJsonObjectWithTheMessageEscaped) {
