@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The checks CI runs after the README's test command (scripts/test.sh, itself
-# built with warnings as errors by .ci/run):
+# built with warnings as errors by .ci/run; SHEARFOIL_CMAKE_ARGS passes its
+# options, warnings as errors and ccache, on to these builds):
 #   1. the solver alone (-DSHEARFOIL_SOLVER_ONLY=ON, warnings as errors) in
 #      build-solver-only/, all of its tests: proves the solver builds without
 #      the server's dependencies;
@@ -30,11 +31,17 @@ sanitized_tests=(
   solver_rotational_test solver_datum_test
   solver_exact_solutions_test solver_seed_results_test solver_properties_test
   solver_wind_field_test solver_flight_test solver_station_rotational_test
+  solver_boundary_layer_test solver_viscous_test solver_cp_smoothness_test
   contract_test contract_cli_test
   service_job_store_test service_units_test service_api_test service_sweep_api_test
 )
+# Warnings as errors are the Release build's check (build/ and
+# build-solver-only/); the instrumented -O1 code draws other, spurious
+# diagnostics from GCC, so -DSHEARFOIL_WERROR=OFF here, after the caller's
+# arguments.
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
-      -DSHEARFOIL_SANITIZE=ON -DSHEARFOIL_BUILD_BENCH=OFF ${SHEARFOIL_CMAKE_ARGS:-} >/dev/null
+      -DSHEARFOIL_SANITIZE=ON -DSHEARFOIL_BUILD_BENCH=OFF ${SHEARFOIL_CMAKE_ARGS:-} \
+      -DSHEARFOIL_WERROR=OFF >/dev/null
 cmake --build build-sanitize -j "$jobs" --target shearfoil "${sanitized_tests[@]}"
 elapsed "sanitizer build"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1

@@ -389,11 +389,14 @@ TEST(ScaleOut, ProcessesStartingTogetherMigrateOnceAndANewerSchemaIsRefusedWithO
   temp_dir dir;
   const std::string uri = cluster.uri();
   std::vector<std::unique_ptr<child>> all;
+  // The log names are appended, not "s" + std::to_string(i): GCC 12 reports a
+  // false -Wrestrict for operator+(const char*, std::string&&) (GCC bug 105329).
+  auto log_name = [](std::string prefix, int i) { return prefix.append(std::to_string(i)); };
   for (int i = 0; i < 3; ++i)
     all.push_back(std::make_unique<child>(
-        std::vector<std::string>{"serve", "--port", "0", "--workers", "0", "--db", uri}, dir.file("s" + std::to_string(i))));
+        std::vector<std::string>{"serve", "--port", "0", "--workers", "0", "--db", uri}, dir.file(log_name("s", i))));
   for (int i = 0; i < 3; ++i)
-    all.push_back(std::make_unique<child>(std::vector<std::string>{"worker", "--db", uri}, dir.file("w" + std::to_string(i))));
+    all.push_back(std::make_unique<child>(std::vector<std::string>{"worker", "--db", uri}, dir.file(log_name("w", i))));
   for (auto& p : all) EXPECT_TRUE(p->wait_ready()) << p->log_text();
   EXPECT_EQ(sql1(uri, "SELECT count(*) FROM shearfoil_schema"), "1");
   for (auto& p : all) p->stop();
