@@ -448,9 +448,6 @@ TEST(ParseCase, SafeFromSeveralThreads) {
   EXPECT_EQ(mismatches.load(), 0);
 }
 
-}  // namespace
-}  // namespace shearfoil::contract_test
-
 // The validator compiles the build's copies of the schemas without their
 // descriptions (validation/*.schema.json): each is the schema as written with
 // exactly its string-valued "description" members removed, and it is the
@@ -480,3 +477,6 @@ TEST(SchemaCheck, ValidatesAgainstTheSchemasLessTheirDescriptions) {
     EXPECT_LE(copy->size() + description_bytes, written->size()) << name;
   }
 }
+
+}  // namespace
+}  // namespace shearfoil::contract_test

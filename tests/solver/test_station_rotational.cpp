@@ -311,7 +311,8 @@ TEST(RotationalStation, AStationPolarEqualsOneCrossingPerAttitude) {
       one.progress = nullptr;
       one.base.alpha_deg = o.attitudes_deg[a];
       one.x = {o.x[i]};
-      const crossing_row& single = solve_crossing(default_microburst(), one).rows.at(0);
+      const crossing_table alone = solve_crossing(default_microburst(), one);  // kept: `single` refers into it
+      const crossing_row& single = alone.rows.at(0);
       const crossing_row& row = polar.rows[i * 3 + a];
       ASSERT_EQ(row.status, solve_status::ok) << row.message;
       EXPECT_EQ(row.alpha_deg, o.attitudes_deg[a]);
