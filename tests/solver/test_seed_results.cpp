@@ -213,7 +213,7 @@ TEST(SeedGaussianJets, LiftReferredToU0AgainstTheEulerSolver) {
   // asserted: the strong and the narrow jet's are 5-8 % from the Euler solver
   // (docs/validation.md). Tolerances: what the defaults achieve today
   // (measured +0.20 %, +0.02 %, +1.75 %); the narrow jet is not yet within
-  // the 0.5 % of issue 8.
+  // 0.5 % of the Euler solver, the accuracy aimed at for all three.
   for (const json& j : find_case("fig5.8-5.10-gaussian-jets")["seed"]) {
     const double a = j["amplitude"], d = j["width"];
     solve_case c;
