@@ -93,7 +93,7 @@ void post_wind_field(const route_call& call) {
     validation_problem(res, errors, "the wind field", "Invalid wind field");
     return;
   }
-  auto meta = windfield_meta_of(parsed.normalized);
+  auto meta = wind_field_meta_of(parsed.normalized);
   if (!meta) {
     write_problem(res, {500, "internal-error", "Internal error", "the normalized wind field lacks its grid"});
     return;
@@ -101,8 +101,8 @@ void post_wind_field(const route_call& call) {
   for (const char* added : {"id", "created_at", "links"}) parsed.normalized.erase(added);
   const auto stored = c.store.insert_windfield(
       *meta, parsed.normalized.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  res.set_header("Location", "/v1/windfields/" + windfield_id_text(stored.id));
-  send_json(res, 201, windfield_meta_json(stored));
+  res.set_header("Location", "/v1/windfields/" + wind_field_id_text(stored.id));
+  send_json(res, 201, wind_field_meta_json(stored));
 }
 
 // Newest first in cursor pages, as GET /v1/jobs: {items, next_cursor} (and
@@ -122,7 +122,7 @@ void list_wind_fields(const route_call& call) {
   }
   auto page = c.store.list_windfields_before(limit, before);
   nlohmann::json items = nlohmann::json::array();
-  for (auto& m : page.items) items.push_back(windfield_meta_json(m));
+  for (auto& m : page.items) items.push_back(wind_field_meta_json(m));
   nlohmann::json body = {{"items", std::move(items)}, {"total", page.total}};
   if (page.next_before) body["next_cursor"] = encode_cursor(*page.next_before);
   send_json(res, 200, body);
@@ -133,7 +133,7 @@ void list_wind_fields(const route_call& call) {
 // write: 64 concurrent GETs of an 8.5 MB field hold one 8.5 MB copy, not 64.
 void get_wind_field(const route_call& call) {
   const auto& [c, req, res, id_text] = call;
-  auto id = parse_windfield_id(id_text);
+  auto id = parse_wind_field_id(id_text);
   std::shared_ptr<const std::string> body = id ? shared_windfield_document(c.store, *id) : nullptr;
   if (!body) {
     write_problem(res, {404, "windfield-not-found", "Wind field not found",
@@ -152,7 +152,7 @@ void get_wind_field(const route_call& call) {
 // DELETE /v1/windfields/{id}: 204, 404, or 409 while queued or running jobs name it.
 void delete_wind_field(const route_call& call) {
   const auto& [c, req, res, id_text] = call;
-  auto id = parse_windfield_id(id_text);
+  auto id = parse_wind_field_id(id_text);
   auto outcome = id ? c.store.remove_windfield(*id) : windfield_remove_result{};
   switch (outcome.outcome) {
     case windfield_remove_result::not_found:

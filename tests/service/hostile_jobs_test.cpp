@@ -14,7 +14,7 @@ namespace {
 using contract::estimate_cost;
 using contract::parse_case;
 
-// The 300-byte case: 2000 panels, a 321 grid, a jet of width 0.01,
+// A 300-byte case that asks for hours of work: 2000 panels, a 321 grid, a jet of width 0.01,
 // 1000 iterations to an unreachable tolerance (about 8 hours of one worker).
 json heavy_case() {
   return {{"airfoil", {{"type", "naca4"}, {"code", "2412"}}},
