@@ -56,7 +56,7 @@ worker_pool::worker_pool(job_store& store, metrics& m, worker_options options)
     : store_(store), metrics_(m), options_(std::move(options)) {
   options_.count = std::clamp(options_.count, 0, 2);
   for (int i = 0; i < options_.count; ++i) {
-    auto s = std::make_unique<slot>();
+    auto s = std::make_shared<slot>();
     s->owner = options_.owner_prefix + "/w" + std::to_string(i);
     slots_.push_back(std::move(s));
   }
@@ -71,7 +71,8 @@ worker_pool::~worker_pool() {
 }
 
 void worker_pool::start() {
-  for (auto& s : slots_) threads_.emplace_back([this, p = s.get()] { run(*p); });
+  // Each thread shares its slot: a thread that join() detached still has it.
+  for (auto& s : slots_) threads_.emplace_back([this, p = s] { run(*p); });
   if (!slots_.empty() || options_.checkpoint) supervisor_ = std::thread([this] { supervise(); });
 }
 
@@ -159,23 +160,32 @@ bool worker_pool::join(clock_type::time_point deadline) {
   wake_.notify_all();
   bool all = true;
   for (std::size_t i = 0; i < threads_.size(); ++i) {
-    while (!slots_[i]->exited && clock_type::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (slots_[i]->exited) {
+    slot& s = *slots_[i];
+    while (!s.exited && clock_type::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Outside its solve the thread holds s.m (only for bounded steps: store
+    // calls, which stop retrying once stopping_ is set); taking it here waits
+    // for any store write in flight, and the flag set under it makes sure no
+    // other one starts: after this the thread touches only its slot.
+    std::unique_lock held(s.m);
+    if (s.exited) {
+      held.unlock();
       threads_[i].join();
       continue;
     }
+    s.abandoned = true;
+    held.unlock();
     // A solve that does not look at its cancel flag: give its job back to the
-    // queue now and leave the thread behind (the process is about to exit).
+    // queue now and leave the thread behind; it returns when its solve does,
+    // writing nothing (the pool and the store may be gone by then).
     all = false;
-    if (auto id = slots_[i]->job.load()) {
+    if (auto id = s.job.load()) {
       try {
-        store_.release(id, slots_[i]->owner, options_.max_attempts);
+        store_.release(id, s.owner, options_.max_attempts);
       } catch (const std::exception& e) {
         log_event(spdlog::level::err, "could not requeue a job at shutdown", {{"job", id}, {"error", e.what()}});
       }
     }
-    log_event(spdlog::level::warn, "worker did not stop in time; detached", {{"worker", slots_[i]->owner}});
+    log_event(spdlog::level::warn, "worker did not stop in time; detached", {{"worker", s.owner}});
     threads_[i].detach();
   }
   threads_.clear();
@@ -200,6 +210,7 @@ bool worker_pool::persist(const char* what, const std::function<bool()>& write) 
 }
 
 void worker_pool::run(slot& s) {
+  std::unique_lock held(s.m);  // released only inside the solve (execute)
   auto backoff = std::chrono::milliseconds(10);
   while (!stopping_) {
     std::uint64_t seen;
@@ -252,7 +263,8 @@ void worker_pool::run(slot& s) {
       continue;
     }
     try {
-      execute(s, *job);
+      execute(s, *job, held);
+      if (s.abandoned) return;  // detached by join(): the pool may be gone
     } catch (const std::exception& e) {
       // Only the store can throw out of execute (after persist gave up): the
       // job keeps its lease, which expires, and the job runs again.
@@ -349,7 +361,7 @@ class progress_recorder {
 }  // namespace
 
 // One claimed job: marks the slot busy, then case -> run_case -> outcome.
-void worker_pool::execute(slot& s, const claimed_job& job) {
+void worker_pool::execute(slot& s, const claimed_job& job, std::unique_lock<std::mutex>& held) {
   s.cancel = false;
   s.interrupted = false;
   s.timed_out = false;
@@ -384,17 +396,33 @@ void worker_pool::execute(slot& s, const claimed_job& job) {
   run_control control;
   control.cancel = &s.cancel;
   control.solve = options_.solve;
-  if (is_sweep(parsed->kind)) control.progress = [&](int done, int total) { progress.sweep(done, total); };
-  else control.iteration = [&](int iteration, double residual) { progress.iteration(iteration, residual); };
+  // The solve runs without the slot's lock; each progress write takes it and
+  // is skipped once join() abandoned the slot.
+  if (is_sweep(parsed->kind))
+    control.progress = [&](int done, int total) {
+      std::lock_guard lock(s.m);
+      if (!s.abandoned) progress.sweep(done, total);
+    };
+  else
+    control.iteration = [&](int iteration, double residual) {
+      std::lock_guard lock(s.m);
+      if (!s.abandoned) progress.iteration(iteration, residual);
+    };
 
   run_outcome out;
+  std::optional<std::string> raised;
+  held.unlock();
   try {
     out = run_case(*parsed, control);
   } catch (const std::exception& e) {
-    finish_failed(run, std::string("solver raised an exception: ") + e.what());
-    return;
+    raised = std::string("solver raised an exception: ") + e.what();
   } catch (...) {
-    finish_failed(run, "solver raised an unknown exception");
+    raised = "solver raised an unknown exception";
+  }
+  held.lock();
+  if (s.abandoned) return;  // join() gave the job back and left: write nothing
+  if (raised) {
+    finish_failed(run, *raised);
     return;
   }
   progress.flush();

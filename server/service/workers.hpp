@@ -109,6 +109,14 @@ class worker_pool {
     // The job claimed together with the last completion (complete_and_claim),
     // run next without another claim; only this slot's thread touches it.
     std::optional<claimed_job> next;
+    // The slot's thread holds `m` whenever it may touch the pool or the store:
+    // all the time except inside run_case, where the progress callback takes
+    // it for each write. join() sets `abandoned` under `m` before detaching a
+    // thread that outlived the deadline; from then on that thread touches
+    // nothing but its slot (shared with it, so it outlives the pool) and
+    // returns as soon as its solve does.
+    std::mutex m;
+    bool abandoned = false;  // guarded by m
   };
   // One claimed job on one worker, and the steps of running it.
   struct job_run {
@@ -117,7 +125,10 @@ class worker_pool {
     std::chrono::steady_clock::time_point started;
   };
   void run(slot& s);
-  void execute(slot& s, const claimed_job& job);
+  // `held` is the slot's lock, held on entry and on return; execute releases
+  // it around the solve only. On return with s.abandoned set, the pool may be
+  // gone: the caller returns without touching it.
+  void execute(slot& s, const claimed_job& job, std::unique_lock<std::mutex>& held);
   std::optional<contract::parsed_case> case_of(const job_run& run);
   void record_outcome(const job_run& run, contract::case_kind kind, const contract::run_outcome& out);
   void finish_failed(const job_run& run, const std::string& reason);
@@ -132,7 +143,7 @@ class worker_pool {
   metrics& metrics_;
   worker_options options_;
   job_finished_callback finished_;
-  std::vector<std::unique_ptr<slot>> slots_;
+  std::vector<std::shared_ptr<slot>> slots_;  // shared with each slot's thread
   std::vector<std::thread> threads_;
   std::thread supervisor_;
   std::mutex mutex_;

@@ -6,6 +6,8 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <cmath>
 
 #include "contract/case_json.hpp"
@@ -259,6 +261,78 @@ TEST(Workers, ShutdownInterruptRequeuesTheRunningJob) {
   EXPECT_EQ(r->status, job_status::queued);
   EXPECT_EQ(r->attempts, 1);  // the interrupted run counts as an attempt (3 of them fail the job)
   EXPECT_EQ(f.store->get(queued)->status, job_status::queued);  // never claimed while draining
+}
+
+// A solve that ignores its cancel flag past the join deadline: join() gives
+// the job back and detaches the thread. When that solve finally returns --
+// after the pool, the store and the metrics are destroyed, as at the end of
+// a test_server -- it must write nothing: no progress, no outcome (under
+// -DSHEARFOIL_SANITIZE=ON a touch of the freed pool or store is a
+// heap-use-after-free report; without it, a crash or a write to freed memory).
+TEST(Workers, ADetachedSolveTouchesNothingAfterThePoolIsGone) {
+  struct gate {
+    std::mutex m;
+    std::condition_variable cv;
+    bool open = false, started = false, returned = false;
+  };
+  auto g = std::make_shared<gate>();  // shared with the detached thread: outlives the test's frame
+  quiet_logs();
+  temp_dir dir;
+  store_options so;
+  so.path = dir.db();
+  auto store = open_job_store(so);
+  auto stats = std::make_unique<metrics>();
+  worker_options wo;
+  wo.count = 1;
+  wo.owner_prefix = "test";
+  wo.progress_interval_ms = 0;
+  wo.solve = [g](const solver::solve_case&, const solver::solve_control& c) {
+    std::unique_lock lock(g->m);
+    g->started = true;
+    g->cv.notify_all();
+    g->cv.wait(lock, [&] { return g->open; });  // deaf to c.cancel
+    lock.unlock();
+    for (int i = 1; i <= 3; ++i) c.progress(i, 1e-3);  // progress after the pool is gone
+    lock.lock();
+    g->returned = true;
+    g->cv.notify_all();
+    return converged_result();
+  };
+  auto pool = std::make_unique<worker_pool>(*store, *stats, wo);
+  pool->start();
+  auto id = submit(*store);
+  pool->notify();
+  {
+    std::unique_lock lock(g->m);
+    ASSERT_TRUE(g->cv.wait_for(lock, std::chrono::seconds(20), [&] { return g->started; }));
+  }
+  pool->stop_claiming();
+  pool->interrupt();
+  EXPECT_FALSE(pool->join(clock_type::now() + std::chrono::milliseconds(200)));
+  auto r = store->get(id);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, job_status::queued);  // released by join(), the attempt counted
+  EXPECT_EQ(r->attempts, 1);
+  pool.reset();
+  store.reset();
+  stats.reset();
+  {
+    std::lock_guard lock(g->m);
+    g->open = true;
+  }
+  g->cv.notify_all();
+  {
+    std::unique_lock lock(g->m);
+    ASSERT_TRUE(g->cv.wait_for(lock, std::chrono::seconds(20), [&] { return g->returned; }));
+  }
+  // Give the thread time to do whatever it would do after its solve.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto reopened = open_job_store(so);
+  auto after = reopened->get(id);
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->status, job_status::queued);
+  EXPECT_EQ(after->attempts, 1);
+  EXPECT_FALSE(reopened->result(id));
 }
 
 }  // namespace
