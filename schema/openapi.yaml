@@ -44,8 +44,8 @@ info:
     - Wall time: one run of a job may take `--job-time-limit` seconds (default 300);
       past it the job is `failed` with "time limit exceeded ..." and keeps its progress.
       Cancel stops a running solve within milliseconds (the solver reads the cancel
-      flag inside every long loop; only the panel factorisation, tenths of a second at
-      600 panels, runs to its end). A shutdown that interrupts a job counts as one of
+      flag inside every long loop of its set-up and iterations; only each of the panel
+      system's two LU factorisations, about 0.1 CPU-s at 1200 panels, runs to its end). A shutdown that interrupts a job counts as one of
       its attempts: after 3 the job is `failed`.
     - Connections: a whole request (head and body) must arrive within
       `--request-timeout` seconds of its first byte (default 20), else 408 and the
@@ -70,6 +70,20 @@ info:
       range of a double (`1e400`) is 400, its echo truncated to 120 characters.
     - A second server cannot bind a port that is in use (no SO_REUSEPORT): it exits with
       status 1 and one line on stderr.
+    - Storage: the stored wind fields may total `--windfield-quota-mb` megabytes of JSON
+      (default 1024, 0: no quota); an upload beyond it is 507 `windfield-quota-exceeded`
+      with `stored_bytes`, `adding_bytes` and `quota_bytes`. A write that fails because
+      the database cannot grow is 507 `storage-full`; from then on /readyz also needs
+      64 KiB of room and is 503 `database-full` until there is space again.
+    - SQLite write lock: a write waits at most `--db-lock-timeout` seconds (default 1) in
+      all for the database's write lock (held by another process, or by this server's
+      other writers), then answers 503 `database-busy` with Retry-After instead of
+      queueing.
+    - Idempotency-Key: 1..255 printable ASCII characters; an empty or longer key is 400.
+      A key whose jobs were deleted is forgotten with them: reusing it creates new jobs.
+    - Cursors are position hints, not credentials: not signed; a well-formed value the
+      server did not issue starts the page elsewhere (it shows nothing a listing from the
+      start would not), a malformed one is 400.
   license:
     name: see the repository
 servers:
@@ -429,7 +443,12 @@ paths:
         (a header line of the column names, then one line per row; RFC 4180 quoting, CRLF
         line ends, null as an empty field, numbers in shortest round-trip form) served as an
         attachment `job-{id}.csv`. Polar columns: alpha_deg, cl, cd, cm_le, cm_c4,
-        converged, iterations, status, message. Flight columns: altitude, station, x,
+        converged, iterations, status, message. A polar's CSV reads like XFOIL's polar
+        files: first a block of `#` comment lines (shearfoil version, airfoil, panels,
+        onset, draft, viscous settings, the axes of the coefficients), then a header of
+        symbols with units in ASCII (`alpha (deg)`, `Cl`, `Cd`, `Cm_le`, `Cm_c/4`,
+        `Cl' (V_air)`, `q (V_air)`, `theta (deg)`, converged, iterations, status,
+        message). A flight's CSV header is the column names. Flight columns: altitude, station, x,
         wind_u, wind_w, local_speed, flow_angle_deg, cl_prime, cm_le_prime, cm_c4_prime
         (referenced to V_air), cl, cd, cm_le, cm_c4 (to the local speed), converged, status,
         message and, with compare_uniform, cl_prime_uniform, cm_le_prime_uniform,
@@ -469,7 +488,7 @@ paths:
         (referenced to V_air) against x, one solid curve per altitude, dashed curves for the
         uniform-centre-wind comparison when the sweep has it (`<g class="series">` /
         `<g class="series dashed">` groups, one polyline per unbroken run; a failed
-        station breaks its curve). Polar: Cl and Cm_le against alpha. Same 404/409 rules
+        station breaks its curve). Polar: Cl, and Cm_le beside Cm_c/4, against alpha. Same 404/409 rules
         as /table.
       operationId: getSweepPlot
       responses:
@@ -480,6 +499,61 @@ paths:
               schema: {type: string}
         '404': {$ref: '#/components/responses/NotFound'}
         '409': {$ref: '#/components/responses/NotReady'}
+  /v1/plots/cp.svg:
+    get:
+      tags: [jobs]
+      summary: Several single cases' surface Cp in one SVG
+      description: |
+        The Cp of each listed job against x/c (Cp axis reversed, suction up), one colour
+        per job, upper surfaces solid and lower surfaces dashed; the legend names each job
+        by its one-line description ("job 3: NACA 2412 · uniform · α 4°"), so uniform and
+        sheared flow can be compared in one picture. Every error names the `jobs`
+        parameter (`errors[0].parameter`): 400 when it is missing, malformed, repeats an
+        id or lists more than 8 jobs; 404 when a job does not exist; 409 when a job has
+        not succeeded (Retry-After while it is queued or running); 422 when a job is a
+        sweep (its plot is /v1/jobs/{id}/plot.svg, polars overlay at /v1/plots/polar.svg).
+      operationId: getCpOverlay
+      parameters:
+        - $ref: '#/components/parameters/OverlayJobs'
+      responses:
+        '200':
+          description: The plot.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadParameter'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
+        '422':
+          description: A listed job is not a single case.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+  /v1/plots/polar.svg:
+    get:
+      tags: [jobs]
+      summary: Several polar sweeps in one SVG
+      description: |
+        Cl against alpha, and Cm_c/4 (solid) with Cm_le (dashed), one colour per job,
+        the legend naming each job by its description. Errors as /v1/plots/cp.svg; 422
+        when a job is a single case or a flight.
+      operationId: getPolarOverlay
+      parameters:
+        - $ref: '#/components/parameters/OverlayJobs'
+      responses:
+        '200':
+          description: The plot.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadParameter'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/NotReady'}
+        '422':
+          description: A listed job is not a polar sweep.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
   /v1/windfields:
     post:
       tags: [windfields]
@@ -496,8 +570,12 @@ paths:
         `text/csv` (or `application/csv`): a header naming the columns x, z, u, w (any
         order, any case), then one line per node in any order; lines starting with `#`
         are comments. The grid is inferred from the distinct x and z values, which must be
-        equally spaced, with every node exactly once. Units and name come from the query
-        (`?length=ft&speed=kt&name=...`).
+        equally spaced, with every node exactly once. Units: a comment line
+        `# units: length ft, speed kt` (what `shearfoil windfield --csv` writes) states the
+        file's units; the query's `length` and `speed` may repeat them, and a query unit
+        that contradicts the comment is a 422 at /units/length or /units/speed. Without
+        either the units are m and m/s, the default of every wind-field document and of a
+        case's onset.units. The name comes from the query (`?name=...`).
 
         Limits: 2 <= nx, nz; nx*nz <= 250000; dx, dz > 0; every value finite; the body at
         most 16 MiB (16777216 bytes; this limit is separate from --max-body, which applies
@@ -505,8 +583,8 @@ paths:
       operationId: postWindField
       security: [{}, {bearer: []}]
       parameters:
-        - {name: length, in: query, description: 'CSV only: the unit of x and z.', schema: {type: string, enum: [m, ft], default: m}}
-        - {name: speed, in: query, description: 'CSV only: the unit of u and w.', schema: {type: string, enum: [m/s, ft/s, kt], default: m/s}}
+        - {name: length, in: query, description: 'CSV only: the unit of x and z (default: the file''s units comment, else m).', schema: {type: string, enum: [m, ft]}}
+        - {name: speed, in: query, description: 'CSV only: the unit of u and w (default: the file''s units comment, else m/s).', schema: {type: string, enum: [m/s, ft/s, kt]}}
         - {name: name, in: query, description: 'CSV only: a name for the field.', schema: {type: string}}
       requestBody:
         required: true
@@ -552,34 +630,44 @@ paths:
             application/problem+json:
               schema: {$ref: '#/components/schemas/Problem'}
         '503': {$ref: '#/components/responses/Unavailable'}
-        '507': {$ref: '#/components/responses/StorageFull'}
+        '507':
+          description: |
+            The stored fields would exceed `--windfield-quota-mb` (`windfield-quota-exceeded`,
+            with `stored_bytes`, `adding_bytes`, `quota_bytes`), or the database cannot grow
+            (`storage-full`).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
     get:
       tags: [windfields]
       summary: List stored wind fields, newest first (metadata only)
+      description: |
+        Cursor pagination, as GET /v1/jobs: pass `next_cursor` of one page as `cursor` to
+        get the next (older) page; the last page has no `next_cursor`. A walk visits every
+        field that existed when it started exactly once, whatever is uploaded meanwhile.
       operationId: listWindFields
       parameters:
         - name: limit
           in: query
           schema: {type: integer, minimum: 1, maximum: 200, default: 50}
-        - name: offset
+        - name: cursor
           in: query
-          schema: {type: integer, minimum: 0, default: 0}
+          description: A `next_cursor` this server returned (a malformed one is 400).
+          schema: {type: string}
       responses:
         '200':
-          description: One page; `next_offset` is present when more fields follow.
+          description: One page.
           content:
             application/json:
               schema:
                 type: object
-                required: [items, total, limit, offset]
+                required: [items, total]
                 properties:
                   items:
                     type: array
                     items: {$ref: '#/components/schemas/WindFieldMeta'}
                   total: {type: integer, description: Fields stored in all.}
-                  limit: {type: integer}
-                  offset: {type: integer}
-                  next_offset: {type: integer}
+                  next_cursor: {type: string}
         '400': {$ref: '#/components/responses/BadParameter'}
   /v1/windfields/{id}:
     parameters:
@@ -613,6 +701,37 @@ paths:
           content:
             application/problem+json:
               schema: {$ref: '#/components/schemas/Problem'}
+    delete:
+      tags: [windfields]
+      summary: Delete a stored wind field
+      description: |
+        Removes the field and its document (SQLite files created since this operation
+        exists give the pages back to the file system at the next checkpoint). Refused
+        while a queued or running job names the field; a job submitted at the moment the
+        field is deleted fails when it runs ("no wind field with this id").
+      operationId: deleteWindField
+      responses:
+        '204':
+          description: Deleted.
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404':
+          description: No wind field with this id (`windfield-not-found`).
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '409':
+          description: |
+            Queued or running jobs name the field (`windfield-in-use`); `jobs` lists up to 10
+            of their ids. Cancel them or wait until they finish.
+          content:
+            application/problem+json:
+              schema:
+                allOf:
+                  - $ref: '#/components/schemas/Problem'
+                  - type: object
+                    properties:
+                      jobs: {type: array, items: {type: string}, maxItems: 10}
+        '503': {$ref: '#/components/responses/Unavailable'}
   /v1/schema/case:
     get:
       tags: [contract]
@@ -674,7 +793,14 @@ paths:
                 type: object
                 properties:
                   status: {type: string, enum: [ready]}
-        '503': {$ref: '#/components/responses/Unavailable'}
+        '503':
+          description: |
+            Draining (`draining`), the database cannot be written (`database-not-writable`:
+            locked past `--db-lock-timeout`, unreachable), or, after a write failed for lack
+            of space, has no room for 64 KiB (`database-full`). With Retry-After.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
   /metrics:
     get:
       tags: [operations]
@@ -713,6 +839,13 @@ components:
       scheme: bearer
       description: Required on POST and DELETE when the server has an API token.
   parameters:
+    OverlayJobs:
+      name: jobs
+      in: query
+      required: true
+      description: 1 to 8 distinct job ids, comma-separated (`1,2,3`).
+      schema: {type: string, pattern: '^[1-9][0-9]*(,[1-9][0-9]*){0,7}$'}
+      example: '1,2'
     JobId:
       name: id
       in: path
@@ -958,7 +1091,9 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     Unavailable:
-      description: Draining after SIGTERM, or the database is locked or unreachable; see Retry-After.
+      description: |
+        Draining after SIGTERM, or the database is locked (SQLite: the write lock not free
+        within `--db-lock-timeout`) or unreachable; see Retry-After.
       headers:
         Retry-After:
           schema: {type: integer}

@@ -1,9 +1,10 @@
 // The stored wind-field routes: upload a field as JSON or CSV (POST
-// /v1/windfields, body limit max_windfield_body), list them (GET, offset
-// pages) and read one back (GET /v1/windfields/{id}). A body that is not
+// /v1/windfields, body limit max_windfield_body), list them (GET, cursor
+// pages as /v1/jobs) and read one back (GET /v1/windfields/{id}). A body that is not
 // text at all is a 400 here; what it says about the grid is the contract's to
 // judge (422, parse_windfield / windfield_from_csv). Representations: see
 // stored_wind_fields.hpp.
+#include <algorithm>
 #include <cctype>
 
 #include "contract/wind_field.hpp"
@@ -104,38 +105,78 @@ void post_wind_field(const route_call& call) {
   send_json(res, 201, windfield_meta_json(stored));
 }
 
+// Newest first in cursor pages, as GET /v1/jobs: {items, next_cursor} (and
+// total); pass next_cursor back as ?cursor= for the next, older page.
 void list_wind_fields(const route_call& call) {
   const auto& [c, req, res, _] = call;
-  int limit = 50, offset = 0;
+  int limit = 50;
   if (req.has_param("limit")) {
     auto v = to_integer(req.get_param_value("limit"));
     if (!v || *v < 1 || *v > 200) return bad_parameter(res, "limit", "must be an integer 1..200");
     limit = static_cast<int>(*v);
   }
-  if (req.has_param("offset")) {
-    auto v = to_integer(req.get_param_value("offset"));
-    if (!v || *v < 0 || *v > 1000000000) return bad_parameter(res, "offset", "must be an integer 0..1000000000");
-    offset = static_cast<int>(*v);
+  std::optional<std::int64_t> before;
+  if (req.has_param("cursor") && !req.get_param_value("cursor").empty()) {
+    before = decode_cursor(req.get_param_value("cursor"));
+    if (!before) return bad_parameter(res, "cursor", "is not a cursor this server issued");
   }
-  auto page = c.store.list_windfields(limit, offset);
+  auto page = c.store.list_windfields_before(limit, before);
   nlohmann::json items = nlohmann::json::array();
   for (auto& m : page.items) items.push_back(windfield_meta_json(m));
-  nlohmann::json body = {{"items", std::move(items)}, {"total", page.total}, {"limit", limit}, {"offset", offset}};
-  if (offset + static_cast<std::int64_t>(page.items.size()) < page.total) body["next_offset"] = offset + limit;
+  nlohmann::json body = {{"items", std::move(items)}, {"total", page.total}};
+  if (page.next_before) body["next_cursor"] = encode_cursor(*page.next_before);
   send_json(res, 200, body);
 }
 
+// The body is streamed from one copy of the document shared by every request
+// reading that field at the same time (shared_windfield_document), 64 KiB per
+// write: 64 concurrent GETs of an 8.5 MB field hold one 8.5 MB copy, not 64.
 void get_wind_field(const route_call& call) {
   const auto& [c, req, res, id_text] = call;
   auto id = parse_windfield_id(id_text);
-  auto record = id ? c.store.get_windfield(*id, true) : std::nullopt;
-  if (!record) {
+  std::shared_ptr<const std::string> body = id ? shared_windfield_document(c.store, *id) : nullptr;
+  if (!body) {
     write_problem(res, {404, "windfield-not-found", "Wind field not found",
                         "no wind field with id '" + id_text + "'"});
     return;
   }
   res.status = 200;
-  res.set_content(windfield_document_text(*record), "application/json");
+  const std::size_t size = body->size();
+  res.set_content_provider(size, "application/json",
+                           [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             constexpr std::size_t chunk = 64u << 10;
+                             return sink.write(body->data() + offset, std::min(length, chunk));
+                           });
+}
+
+// DELETE /v1/windfields/{id}: 204, 404, or 409 while queued or running jobs name it.
+void delete_wind_field(const route_call& call) {
+  const auto& [c, req, res, id_text] = call;
+  auto id = parse_windfield_id(id_text);
+  auto outcome = id ? c.store.remove_windfield(*id) : windfield_remove_result{};
+  switch (outcome.outcome) {
+    case windfield_remove_result::not_found:
+      write_problem(res, {404, "windfield-not-found", "Wind field not found",
+                          "no wind field with id '" + id_text + "'"});
+      return;
+    case windfield_remove_result::in_use: {
+      nlohmann::json jobs = nlohmann::json::array();
+      std::string named;
+      for (auto j : outcome.jobs) {
+        jobs.push_back(std::to_string(j));
+        named += (named.empty() ? "" : ", ") + std::to_string(j);
+      }
+      write_problem(res, {409, "windfield-in-use", "Wind field in use",
+                          "wind field '" + id_text + "' is named by queued or running jobs (" + named +
+                              (outcome.jobs.size() >= 10 ? ", ..." : "") +
+                              "); cancel them or wait until they finish, then delete it",
+                          {{"jobs", std::move(jobs)}}});
+      return;
+    }
+    case windfield_remove_result::removed:
+      res.status = 204;
+      return;
+  }
 }
 
 }  // namespace
@@ -143,7 +184,7 @@ void get_wind_field(const route_call& call) {
 std::vector<route> wind_field_routes() {
   return {
       {"/v1/windfields", {{"GET", list_wind_fields}, {"POST", post_wind_field}}, /*wind_field_upload=*/true},
-      {"/v1/windfields/{id}", {{"GET", get_wind_field}}},
+      {"/v1/windfields/{id}", {{"GET", get_wind_field}, {"DELETE", delete_wind_field}}},
   };
 }
 

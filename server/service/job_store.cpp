@@ -32,6 +32,10 @@ std::int64_t job_store::now_ms() const {
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
 }
 
+std::string windfield_reference_pattern(std::int64_t id) {
+  return "%\"id\":\"wf_" + std::to_string(id) + "\"%";
+}
+
 completed_and_claimed job_store::complete_and_claim(std::int64_t id, std::string_view owner,
                                                     const std::string& result_json, const result_summary& summary,
                                                     double solve_ms, bool claim_next, std::int64_t lease_ms) {

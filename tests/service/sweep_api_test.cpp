@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "service_test_support.hpp"
 #include "xml_check.hpp"
@@ -211,12 +212,13 @@ TEST(WindFields, PostJsonAndCsvThenListAndGetRoundTrip) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 201) << r->body.substr(0, 300);
 
-  // Newest first, limit/offset with next_offset until the end.
+  // Newest first, in cursor pages as GET /v1/jobs ({items, next_cursor}),
+  // a walk unaffected by uploads made meanwhile.
   for (int i = 0; i < 3; ++i) post_field(c, sample_field("extra " + std::to_string(i)));
   auto all = body_json(c.Get("/v1/windfields"));
   ASSERT_EQ(all["items"].size(), 6u) << all.dump().substr(0, 300);
   EXPECT_EQ(all["total"], 6);
-  EXPECT_FALSE(all.contains("next_offset"));
+  EXPECT_FALSE(all.contains("next_cursor"));
   EXPECT_EQ(all["items"][0]["name"], "extra 2");
   EXPECT_EQ(all["items"][5]["id"], id);
   EXPECT_FALSE(all["items"][0].contains("u"));
@@ -225,23 +227,26 @@ TEST(WindFields, PostJsonAndCsvThenListAndGetRoundTrip) {
   for (int guard = 0; guard < 10; ++guard) {
     auto page = body_json(c.Get(path.c_str()));
     for (auto& item : page["items"]) paged.push_back(item["id"]);
-    if (!page.contains("next_offset")) break;
-    path = "/v1/windfields?limit=4&offset=" + std::to_string(page["next_offset"].get<int>());
+    if (guard == 0) post_field(c, sample_field("during the walk"));  // newer: not in this walk
+    if (!page.contains("next_cursor")) break;
+    path = "/v1/windfields?limit=4&cursor=" + page["next_cursor"].get<std::string>();
   }
   std::vector<std::string> expected;
   for (auto& item : all["items"]) expected.push_back(item["id"]);
   EXPECT_EQ(paged, expected);
-  EXPECT_EQ(body_json(c.Get("/v1/windfields?offset=100"))["items"].size(), 0u);
+  // The jobs listing pages the same way.
+  auto jobs = body_json(c.Get("/v1/jobs?limit=1"));
+  EXPECT_TRUE(jobs.contains("jobs"));
   expect_problem(c.Get("/v1/windfields?limit=0"), 400, "limit 0");
-  expect_problem(c.Get("/v1/windfields?offset=-1"), 400, "negative offset");
+  expect_problem(c.Get("/v1/windfields?cursor=not-a-cursor!"), 400, "bad cursor");
   expect_problem(c.Get("/v1/windfields?limit=abc"), 400, "limit abc");
 
   for (const char* p : {"/v1/windfields/wf_999", "/v1/windfields/1", "/v1/windfields/wf_0",
                         "/v1/windfields/wf_01", "/v1/windfields/abc", "/v1/windfields/wf_1/u"})
     expect_problem(c.Get(p), 404, p);
-  auto wrong = c.Delete(("/v1/windfields/" + id).c_str());
-  expect_problem(wrong, 405, "DELETE field");
-  EXPECT_EQ(wrong->get_header_value("Allow"), "GET, HEAD");
+  auto wrong = c.Put(("/v1/windfields/" + id).c_str(), "{}", "application/json");
+  expect_problem(wrong, 405, "PUT field");
+  EXPECT_EQ(wrong->get_header_value("Allow"), "GET, HEAD, DELETE");
   EXPECT_EQ(c.Head(("/v1/windfields/" + id).c_str())->status, 200);
 }
 
@@ -488,10 +493,18 @@ TEST(Sweeps, APolarJobHasItsTableAndPlotAndMatchesSingleSolves) {
   ASSERT_TRUE(doc.error.empty()) << doc.error;
   int polylines = 0;
   for (auto& e : doc.elements) polylines += e.name == "polyline";
-  EXPECT_EQ(polylines, 2);  // Cl and Cm_le, one curve each
+  EXPECT_EQ(polylines, 3);  // Cl, Cm_le and Cm_c/4, one curve each
   EXPECT_NE(svg->body.find("\xCE\xB1 (deg)"), std::string::npos);
+  EXPECT_NE(svg->body.find(">Cm,c/4<"), std::string::npos);
   auto csv = parse_csv(c.Get(("/v1/jobs/" + id + "/table?format=csv").c_str())->body);
-  EXPECT_EQ(csv.size(), 8u);
+  std::vector<std::vector<std::string>> data;
+  for (auto& record : csv)
+    if (!record.empty() && !record[0].starts_with("#")) data.push_back(record);
+  EXPECT_GE(csv.size() - data.size(), 5u);  // the comment block
+  ASSERT_EQ(data.size(), 8u);
+  EXPECT_EQ(data[0][0], "alpha (deg)");
+  EXPECT_EQ(data[0][4], "Cm_c/4");
+  EXPECT_EQ(std::strtod(data[1][1].c_str(), nullptr), table["rows"][0][cl_col].get<double>());
 }
 
 TEST(Sweeps, CancelStopsALongFlightBetweenStationsAndKeepsItsRows) {
@@ -598,6 +611,9 @@ TEST(Sweeps, StoredIdsAreResolvedAtSubmission) {
   // A station case (no sweep) on the stored field is accepted too.
   json station = flight_case(stored(field), 5, 21);
   station.erase("sweep");
+  // (Not the default 250 ft: at alpha 5 the turned 50-chord square would
+  // reach below the grid's z = 0, which is refused.)
+  station["onset"]["station"] = {{"x", 0}, {"altitude", 1000}};
   const std::string sid = submit(c, station);
   auto job = body_json(c.Get(("/v1/jobs/" + sid).c_str()));
   EXPECT_EQ(job["kind"], "station");
@@ -670,6 +686,205 @@ TEST(Sweeps, TheShippedSampleFieldUploadsAsCsvOrJsonAndFliesLikeTheInlineExample
   auto t2 = body_json(c.Get(("/v1/jobs/" + stored_id + "/table").c_str()));
   ASSERT_EQ(t1["rows"].size(), 84u);  // 21 stations x 4 altitudes
   EXPECT_EQ(t1["rows"], t2["rows"]);
+}
+
+// The shipped CSV says "# units: length ft, speed kt": with no query it is
+// stored in ft and kt, a query that agrees changes nothing, and one that
+// contradicts it is a 422 naming the parameter (nothing stored).
+TEST(WindFields, TheCsvUnitsCommentDecidesOrAContradictingQueryIsRefused) {
+  const fs::path root = SHEARFOIL_SOURCE_DIR;
+  std::ifstream in(root / "examples/fields/microburst-sample.csv", std::ios::binary);
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(csv.find("# units: length ft, speed kt"), std::string::npos);
+  test_server s([](service_config& c) { c.workers = 0; });
+  auto c = s.client();
+  auto plain = c.Post("/v1/windfields", csv, "text/csv");
+  ASSERT_TRUE(plain);
+  ASSERT_EQ(plain->status, 201) << plain->body;
+  EXPECT_EQ(body_json(plain)["units"], (json{{"length", "ft"}, {"speed", "kt"}}));
+  EXPECT_DOUBLE_EQ(body_json(plain)["x0"].get<double>(), -6000.0);
+  auto agreeing = c.Post("/v1/windfields?length=ft&speed=kt", csv, "text/csv");
+  ASSERT_TRUE(agreeing);
+  ASSERT_EQ(agreeing->status, 201) << agreeing->body;
+  EXPECT_EQ(body_json(agreeing)["units"], body_json(plain)["units"]);
+  auto wrong = c.Post("/v1/windfields?length=m", csv, "text/csv");
+  ASSERT_TRUE(wrong);
+  ASSERT_EQ(wrong->status, 422) << wrong->body;
+  EXPECT_EQ(wrong->get_header_value("Content-Type"), "application/problem+json");
+  auto problem = body_json(wrong);
+  ASSERT_EQ(problem["errors"].size(), 1u) << wrong->body;
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/units/length");
+  EXPECT_NE(problem["errors"][0]["message"].get<std::string>().find("says length ft"), std::string::npos);
+  wrong = c.Post("/v1/windfields?speed=m/s", csv, "text/csv");
+  ASSERT_TRUE(wrong);
+  ASSERT_EQ(wrong->status, 422) << wrong->body;
+  EXPECT_EQ(body_json(wrong)["errors"][0]["pointer"], "/units/speed");
+  auto list = body_json(c.Get("/v1/windfields"));
+  EXPECT_EQ(list["items"].size(), 2u);  // the two refused uploads stored nothing
+}
+
+// The issue's case through the API: the shipped sample (49 x 17 nodes, ft)
+// stored, a station at x = -60000 ft is a 422 at submission in ft with a
+// pointer; "edge" lets it run; a flight whose end leaves the grid names it.
+TEST(WindFields, StationsOutsideAStoredGridAre422InTheCaseUnits) {
+  const fs::path root = SHEARFOIL_SOURCE_DIR;
+  std::ifstream in(root / "examples/fields/microburst-sample.csv", std::ios::binary);
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  test_server s([](service_config& c) { c.workers = 1; });
+  auto c = s.client();
+  auto stored_field = c.Post("/v1/windfields", csv, "text/csv");
+  ASSERT_TRUE(stored_field);
+  ASSERT_EQ(stored_field->status, 201) << stored_field->body;
+  json station = {{"airfoil", {{"type", "naca4"}, {"code", "0012"}}},
+                  {"panels", 40},
+                  {"domain", {{"grid", 21}}},
+                  {"onset", {{"type", "wind_field"}, {"field", stored(body_json(stored_field)["id"])},
+                             {"units", {{"length", "ft"}, {"speed", "kt"}}},
+                             {"station", {{"x", -60000}, {"altitude", 1000}}}}}};
+  auto r = post_json(c, "/v1/jobs", station);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 422) << r->body;
+  json problem = body_json(r);
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/onset/station/x");
+  EXPECT_NE(problem["errors"][0]["message"].get<std::string>().find(
+                "x = -60000 ft is outside the wind field's grid (x from -6000 ft to 6000 ft)"),
+            std::string::npos)
+      << r->body;
+  station["onset"]["extrapolation"] = "edge";
+  const std::string held = submit(c, station);
+  EXPECT_EQ(wait_terminal(c, held)["status"], "succeeded");
+
+  station["onset"]["extrapolation"] = "none";
+  station["onset"]["station"] = {{"x", 0}, {"altitude", 100}};
+  r = post_json(c, "/v1/jobs", station);
+  ASSERT_EQ(r->status, 422) << r->body;
+  problem = body_json(r);
+  EXPECT_EQ(problem["errors"][0]["pointer"], "/onset/station/altitude");
+  EXPECT_NE(problem["errors"][0]["message"].get<std::string>().find("reaches 150 ft below the ground"),
+            std::string::npos)
+      << r->body;
+}
+
+// ------------------------------------------------------------------ overlays
+
+// The polylines of each <g class="series"> of an SVG, by its data-label.
+std::map<std::string, std::vector<std::vector<std::pair<double, double>>>> series_of(const std::string& svg) {
+  std::map<std::string, std::vector<std::vector<std::pair<double, double>>>> out;
+  auto doc = parse_xml(svg);
+  EXPECT_TRUE(doc.error.empty()) << doc.error;
+  std::string current;
+  for (auto& e : doc.elements) {
+    if (e.name == "g" && e.attributes.count("data-label")) current = e.attributes["data-label"];
+    if (e.name != "polyline" || current.empty()) continue;
+    std::vector<std::pair<double, double>> pts;
+    std::istringstream in(e.attributes["points"]);
+    std::string xy;
+    while (in >> xy) {
+      const auto comma = xy.find(',');
+      pts.push_back({std::stod(xy.substr(0, comma)), std::stod(xy.substr(comma + 1))});
+    }
+    out[current].push_back(std::move(pts));
+  }
+  return out;
+}
+
+// Two single cases (uniform and sheared) in one Cp plot, two polars in one
+// polar plot: every curve has one point per control point or angle, the Cp
+// axis is reversed (the suction peak is the highest point), and the legend
+// names each job by its description.
+TEST(Overlays, CpAndPolarOverlaysDrawEveryJobWithItsDescription) {
+  test_server s([](service_config& c) { c.workers = 2; });
+  auto c = s.client();
+  json sheared = uniform_case(4.0, 80);
+  sheared["onset"] = {{"type", "linear_shear"}, {"speed", 1}, {"shear", 0.3}};
+  const std::string a = submit(c, uniform_case(4.0, 80)), b = submit(c, sheared);
+  json polar = uniform_case(0.0, 60);
+  polar["sweep"] = {{"type", "polar"}, {"alpha_deg", {{"from", -2}, {"to", 6}, {"step", 2}}}};
+  json polar2 = polar;
+  polar2["onset"] = sheared["onset"];
+  const std::string p = submit(c, polar), q = submit(c, polar2);
+  for (const auto& id : {a, b, p, q}) ASSERT_EQ(wait_terminal(c, id)["status"], "succeeded") << id;
+
+  auto r = c.Get(("/v1/plots/cp.svg?jobs=" + a + "," + b).c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 300);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/svg+xml");
+  const auto curves = series_of(r->body);
+  EXPECT_EQ(curves.size(), 4u);  // upper and lower of each job
+  for (const auto& id : {a, b}) {
+    const json job = body_json(c.Get(("/v1/jobs/" + id).c_str()));
+    const std::string label = "job " + id + ": " + job["description"].get<std::string>();
+    EXPECT_NE(r->body.find(">" + label + "<"), std::string::npos) << label;  // the legend
+    const json result = body_json(c.Get(("/v1/jobs/" + id + "/result").c_str()));
+    const json& upper = result["surface"]["upper"];
+    ASSERT_EQ(curves.count(label + " upper"), 1u) << label;
+    const auto& line = curves.at(label + " upper").at(0);
+    ASSERT_EQ(line.size(), upper["x"].size());
+    // Suction up: the most negative Cp is drawn highest (smallest SVG y).
+    std::size_t peak = 0, top = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (upper["cp"][i].get<double>() < upper["cp"][peak].get<double>()) peak = i;
+      if (line[i].second < line[top].second) top = i;
+    }
+    EXPECT_EQ(top, peak) << label;
+  }
+  EXPECT_NE(body_json(c.Get(("/v1/jobs/" + b).c_str()))["description"].get<std::string>().find("linear shear"),
+            std::string::npos);
+
+  r = c.Get(("/v1/plots/polar.svg?jobs=" + p + "," + q).c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 300);
+  const auto polars = series_of(r->body);
+  EXPECT_EQ(polars.size(), 6u);  // Cl, Cm_c/4, Cm_le of each
+  for (const auto& id : {p, q}) {
+    const std::string label = "job " + id + ": " + body_json(c.Get(("/v1/jobs/" + id).c_str()))["description"].get<std::string>();
+    ASSERT_EQ(polars.count(label + " Cl"), 1u) << label;
+    EXPECT_EQ(polars.at(label + " Cl").at(0).size(), 5u);
+    EXPECT_EQ(polars.count(label + " Cm,c/4"), 1u);
+    EXPECT_NE(r->body.find(">" + label + "<"), std::string::npos);
+  }
+}
+
+// Every refusal is problem+json naming the parameter.
+TEST(Overlays, BadJobListsAreRefusedNamingTheParameter) {
+  test_server s([](service_config& c) { c.workers = 1; });
+  auto c = s.client();
+  const std::string single = submit(c, uniform_case(2.0, 40));
+  json polar = uniform_case(0.0, 40);
+  polar["sweep"] = {{"type", "polar"}, {"alpha_deg", {0, 2}}};
+  const std::string sweep = submit(c, polar);
+  ASSERT_EQ(wait_terminal(c, single)["status"], "succeeded");
+  ASSERT_EQ(wait_terminal(c, sweep)["status"], "succeeded");
+  auto expect = [&](const std::string& path, int status, const std::string& words) {
+    auto r = c.Get(path.c_str());
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, status) << path << ": " << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << path;
+    const json p = body_json(r);
+    ASSERT_TRUE(p["errors"].is_array()) << r->body;
+    EXPECT_EQ(p["errors"][0]["parameter"], "jobs") << path;
+    EXPECT_NE(p["detail"].get<std::string>().find(words), std::string::npos) << path << ": " << p["detail"];
+  };
+  expect("/v1/plots/cp.svg", 400, "is required");
+  expect("/v1/plots/cp.svg?jobs=", 400, "is required");
+  expect("/v1/plots/cp.svg?jobs=1,x", 400, "'x' is not one");
+  expect("/v1/plots/cp.svg?jobs=01", 400, "'01' is not one");
+  expect("/v1/plots/cp.svg?jobs=" + single + "," + single, 400, "twice");
+  expect("/v1/plots/cp.svg?jobs=1,2,3,4,5,6,7,8,9", 400, "at most 8");
+  expect("/v1/plots/cp.svg?jobs=" + single + ",987654", 404, "there is no job 987654");
+  expect("/v1/plots/cp.svg?jobs=" + sweep, 422, "is a polar sweep");
+  expect("/v1/plots/polar.svg?jobs=" + single, 422, "is a single case");
+  expect("/v1/plots/polar.svg?jobs=" + sweep + ",987654", 404, "there is no job 987654");
+  // Not finished: a server without workers keeps the job queued.
+  test_server idle([](service_config& c) { c.workers = 0; });
+  auto ic = idle.client();
+  const std::string queued = submit(ic, uniform_case(2.0, 40));
+  auto r = ic.Get(("/v1/plots/cp.svg?jobs=" + queued).c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409);
+  EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+  EXPECT_EQ(body_json(r)["errors"][0]["parameter"], "jobs");
+  EXPECT_EQ(body_json(r)["job_status"], "queued");
 }
 
 // ------------------------------------------------------------------ upgrade
