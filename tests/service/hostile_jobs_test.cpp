@@ -147,9 +147,13 @@ TEST(HostileJobs, CancelStopsTheSolverInsideItsSetUpAndItsIterationsWithin200ms)
 }
 
 TEST(HostileJobs, AJobPastItsTimeLimitFailsSayingSoAndKeepsItsProgress) {
+  // 4 s: long enough for the set-up of slow_case() (its grid and the
+  // extrapolation companion) to finish and iterate on a loaded machine, so
+  // the job has progress to keep when the limit strikes.
+  constexpr double limit = 4.0;
   test_server s([](service_config& c) {
     c.workers = 1;
-    c.job_time_limit_seconds = 2.0;
+    c.job_time_limit_seconds = limit;
     c.progress_interval_seconds = 0.05;
   });
   auto c = s.client();
@@ -162,8 +166,8 @@ TEST(HostileJobs, AJobPastItsTimeLimitFailsSayingSoAndKeepsItsProgress) {
   const std::string error = job.value("error", "");
   EXPECT_NE(error.find("time limit exceeded"), std::string::npos) << error;
   EXPECT_NE(error.find("--job-time-limit"), std::string::npos) << error;
-  EXPECT_LT(waited, 2.0 + 0.5) << "failed at its deadline";
-  EXPECT_GT(waited, 2.0 - 0.5) << "not before it";
+  EXPECT_LT(waited, limit + 0.5) << "failed at its deadline";
+  EXPECT_GT(waited, limit - 0.5) << "not before it";
   ASSERT_TRUE(job.contains("progress")) << job.dump();
   EXPECT_GE(job["progress"]["iteration"].get<int>(), 1);
 }
