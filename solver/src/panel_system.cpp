@@ -72,6 +72,13 @@ panel_system::panel_system(const panel_geometry& g, double zero_lift_angle, cons
   // Vortex normal influence D^n = -I^t at the collocation points (RCP); the
   // Kutta row is the Kutta functional of D^t = I^n at the midpoints.
   Eigen::MatrixXd D = -collocation_tangential_influence(g);
+  // The mirror-symmetric variant (solve_vortices_symmetric): row 1 is the
+  // length-weighted mean of the two trailing-edge panels' normal rows.
+  te_w0_ = g.length[0] / (g.length[0] + g.length[n - 1]);
+  Eigen::MatrixXd Ds = D;
+  Ds.row(0) = te_w0_ * D.row(0) + (1.0 - te_w0_) * D.row(n - 1);
+  Ds.row(n - 1) = kutta_w_.transpose() * m_.In;
+  vortex_sym_lu_.compute(Ds);
   D.row(n - 1) = kutta_w_.transpose() * m_.In;
   vortex_lu_.compute(D);
   check_cancel();
@@ -143,6 +150,16 @@ Eigen::VectorXd panel_system::solve_transpiration_sources(const Eigen::VectorXd&
 
 Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
                                              const std::vector<vec2>& extra) const {
+  return vortex_solve(v0, sigma, extra, false);
+}
+
+Eigen::VectorXd panel_system::solve_vortices_symmetric(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                                                       const std::vector<vec2>& extra) const {
+  return vortex_solve(v0, sigma, extra, true);
+}
+
+Eigen::VectorXd panel_system::vortex_solve(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
+                                           const std::vector<vec2>& extra, bool symmetric) const {
   const int n = g_.size();
   const bool has_extra = !extra.empty();
   Eigen::VectorXd r(n);
@@ -160,8 +177,13 @@ Eigen::VectorXd panel_system::solve_vortices(const std::vector<vec2>& v0, const 
     vt[i] += dot(v0[i], g_.tangent(i));
     if (has_extra) vt[i] += dot(extra[i], g_.tangent(i));
   }
+  if (symmetric) {
+    double rn = -(dot(mean, en_) - shift) * dot(en_, g_.normal(n - 1));
+    if (has_extra) rn -= dot(extra[n - 1], g_.normal(n - 1));
+    r[0] = te_w0_ * r[0] + (1.0 - te_w0_) * rn;
+  }
   r[n - 1] = -kutta_w_.dot(vt);
-  return vortex_lu_.solve(r);
+  return symmetric ? vortex_sym_lu_.solve(r) : vortex_lu_.solve(r);
 }
 
 Eigen::VectorXd panel_system::surface_speed(const std::vector<vec2>& v0, const Eigen::VectorXd& sigma,
