@@ -224,7 +224,12 @@ TEST(SeedGaussianJets, LiftReferredToU0AgainstTheEulerSolver) {
     ASSERT_EQ(r.status, solve_status::ok) << r.message;
     const ex::EulerReference e(kCambered, ex::HeadwindProfile::gaussian(1.0, a, d), 0.0, {512, 48, 50.0});
     const double cl_euler = e.cl(1.0);
-    const std::string tag = "a" + std::to_string(a) + "_d" + std::to_string(d);
+    // Appends, not "a" + std::to_string(a): GCC 12 warns -Wrestrict on
+    // operator+(const char*, std::string&&) (GCC bug 105329).
+    std::string tag = "a";
+    tag += std::to_string(a);
+    tag += "_d";
+    tag += std::to_string(d);
     RecordProperty("cl_" + tag, std::to_string(r.cl));
     RecordProperty("cl_euler_" + tag, std::to_string(cl_euler));
     EXPECT_NEAR(r.cl / cl_euler, 1.0, d < 1.0 ? 0.02 : 0.005) << "a=" << a << " d=" << d << " cl=" << r.cl;

@@ -88,7 +88,9 @@ TEST(viscous_xfoil, free_transition_cd_and_transition_where_coupled) {
         // (the 0012's with the wake).
         if (a == 0.0) {
           EXPECT_EQ(v.coupling, viscous_coupling::displacement) << v.coupling_message;
-          if (code == "0012") EXPECT_TRUE(v.wake_coupled) << v.coupling_message;
+          if (code == "0012") {
+            EXPECT_TRUE(v.wake_coupled) << v.coupling_message;
+          }
         }
         if (v.coupling != viscous_coupling::displacement) continue;
         const std::string at = code + " Re " + std::to_string(re) + " alpha " + std::to_string(a);

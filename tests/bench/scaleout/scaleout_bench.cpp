@@ -298,9 +298,16 @@ measured end_to_end(const std::string& location, int worker_processes, int jobs,
   }
   kids.push_back(api);
   const int port = port_of(api_log);
-  for (int w = 0; w < worker_processes && !sqlite; ++w)
-    kids.push_back(spawn({"worker", "--db", location, "--workers", "1"},
-                         (dir / ("w" + std::to_string(run) + "_" + std::to_string(w) + ".log")).string()));
+  for (int w = 0; w < worker_processes && !sqlite; ++w) {
+    // Appends, not "w" + std::to_string(...): GCC 12 warns -Wrestrict on
+    // operator+(const char*, std::string&&) (GCC bug 105329).
+    std::string log = "w";
+    log += std::to_string(run);
+    log += "_";
+    log += std::to_string(w);
+    log += ".log";
+    kids.push_back(spawn({"worker", "--db", location, "--workers", "1"}, (dir / log).string()));
+  }
   std::this_thread::sleep_for(std::chrono::seconds(1));  // workers connected and listening
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(60);
