@@ -114,19 +114,23 @@ TEST(HostileJobs, CancelStopsTheSolverInsideItsSetUpAndItsIterationsWithin200ms)
   });
   auto c = s.client();
   std::vector<double> latencies;
-  // Seven cancels during the set-up, 0.05 s to 1.3 s after the job started
-  // running: the panel system (between its influence matrices and each LU),
-  // the grid's blocked nodes and cell fractions, its kernel tables and the
-  // influence loops all read the flag.
-  for (int ms : {50, 150, 300, 500, 750, 1000, 1300}) {
+  // Seven cancels 0.02 s to 0.45 s after the job started running: the panel
+  // system (between its influence matrices and each LU), the grid's blocked
+  // nodes and cell fractions, its kernel tables and the influence loops all
+  // read the flag. The set-up takes a few tenths of a second (less on an idle
+  // machine), so the later ones may land in the first iterations; at least
+  // the first three must land in the set-up.
+  int in_set_up = 0;
+  for (int ms : {20, 50, 100, 150, 200, 300, 450}) {
     const std::string id = submit(c, long_setup_case());
     ASSERT_TRUE(wait_status(c, id, "running", std::chrono::seconds(30)));
     std::this_thread::sleep_for(std::chrono::milliseconds(ms));
     auto g = c.Get(("/v1/jobs/" + id).c_str());
     ASSERT_TRUE(g);
-    EXPECT_FALSE(body_json(g).contains("progress")) << "still in set-up: " << g->body;
+    if (!body_json(g).contains("progress")) ++in_set_up;
     latencies.push_back(cancel_latency(c, id));
   }
+  EXPECT_GE(in_set_up, 3) << "cancels that landed in the set-up";
   std::string all;
   for (double t : latencies) all += std::to_string(t) + " ";
   std::sort(latencies.begin(), latencies.end());

@@ -45,7 +45,11 @@ json case_on(const std::string& field_id) {
   return {{"airfoil", {{"type", "naca4"}, {"code", "0012"}}},
           {"panels", 60},
           {"alpha_deg", 2.0},
-          {"onset", {{"type", "wind_field"}, {"field", {{"type", "stored"}, {"id", field_id}}}}},
+          // At 300 m the 50-chord square (79 m each way at 2 deg) stays inside
+          // the field's grid, which starts at the ground.
+          {"onset", {{"type", "wind_field"},
+                     {"field", {{"type", "stored"}, {"id", field_id}}},
+                     {"station", {{"x", 0}, {"altitude", 300}}}}},
           {"domain", {{"grid", 21}}}};
 }
 

@@ -283,7 +283,13 @@ TEST(JobStoreFaults, AFailedWindFieldInsertStoresNothing) {
   EXPECT_THROW(store.insert_windfield(m, "{}"), store_error);
   EXPECT_EQ(store.list_windfields(10, 0).total, 0);
   fail_with = SQLITE_OK;
-  EXPECT_EQ(store.insert_windfield(m, "{}").id, 1);  // the failed ones used no id
+  const auto stored = store.insert_windfield(m, "{}");
+  EXPECT_EQ(store.list_windfields(10, 0).total, 1);
+  // SQLite: the failed ones used no id. A PostgreSQL sequence is not
+  // transactional: a rolled-back insert still consumes its value.
+  if (!testing::engine_is_postgres()) {
+    EXPECT_EQ(stored.id, 1);
+  }
 }
 
 TEST(JobStoreMigration, AVersionOneFileGainsTheWindfieldsTableAndSweepColumns) {

@@ -214,7 +214,7 @@ TEST(Process, AJobOutlivingTheGraceIsRequeuedAndTheProcessExitsInTime) {
   const double elapsed = std::chrono::duration<double>(clock_type::now() - t0).count();
   ASSERT_TRUE(code);
   EXPECT_EQ(*code, 0);
-  // The job would run for minutes; the process is out within the grace plus
+  // The job would run for seconds more; the process is out within the grace plus
   // one iteration of the 161 x 161 grid (which takes ~1 s on a loaded 2-core
   // machine) and the exit itself.
   EXPECT_LE(elapsed, 3.5);

@@ -93,9 +93,13 @@ inline json gaussian_case(int grid = 21) {
           {"domain", {{"grid", grid}}}};
 }
 
-// A case that iterates for many seconds (fine grid, unreachable tolerance).
+// A case that iterates for many seconds: a strong narrow jet (amplitude 3,
+// width 0.2 chord) on a fine grid converges slowly (about 650 iterations of
+// ~20 ms to a tolerance of 1e-14; a mild jet now converges in ~25).
 inline json slow_case() {
   json c = gaussian_case(161);
+  c["onset"]["amplitude"] = 3.0;
+  c["onset"]["width"] = 0.2;
   c["iteration"] = {{"max", 1000}, {"tolerance", 1e-14}};
   return c;
 }
