@@ -470,7 +470,7 @@ test('a long sweep shows its progress and can be canceled', { timeout: 120000 },
 // A gridded corridor in ft and kt: outflow growing with |x|, a downdraft
 // strongest on the axis, 7 x 5 nodes.
 function corridor_csv() {
-  const lines = ['# test corridor, ft and kt', 'x,z,u,w'];
+  const lines = ['# test corridor', '# units: length ft, speed kt', 'x,z,u,w'];
   for (let z = 0; z <= 1000; z += 250) {
     for (let x = -3000; x <= 3000; x += 1000) {
       lines.push(`${x},${z},${(10 * x) / 3000},${-5 * (1 - Math.abs(x) / 3000) * (z / 1000)}`);
@@ -497,7 +497,9 @@ test('an uploaded CSV wind field is stored, selected, drawn and solved at a stat
   await page.click('#windfield-upload');
   const response = await uploaded;
   assert.equal(response.status(), 201);
-  assert.match(response.request().url(), /length=ft&speed=kt/);
+  // No units picked: the page sends none and the server reads the file's own
+  // "# units:" line (ft, kt), as the API and the CLI do.
+  assert.doesNotMatch(response.request().url(), /length=|speed=/);
   const stored = await response.json();
   assert.equal(stored.nx, 7);
   assert.equal(stored.nz, 5);
