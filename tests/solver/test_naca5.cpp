@@ -147,11 +147,12 @@ TEST(Naca5, MeanLinesAreSmoothAndEndOnTheChord) {
   EXPECT_NE(naca5_mean_line(naca5_of("03012"), k), "");
 }
 
-// Zero lift: the 23012 section's is -1.2 deg (Abbott & von Doenhoff's data);
-// the panel solution's Cl crosses zero there. The thin-airfoil angle of the
-// 230 mean line alone, -1.094 deg, equals an independent integral on dense
-// samples.
-TEST(Naca5, ZeroLiftAngleOf23012IsNearMinus1Point2Degrees) {
+// Zero lift: the panel solution's Cl crosses zero at the inviscid zero-lift
+// angle, which XFOIL (inviscid, the same points) gives independently; Abbott
+// & von Doenhoff's measured -1.2 deg includes the boundary layer, so it is
+// printed, not asserted. The thin-airfoil angle of the 230 mean line alone,
+// -1.094 deg, equals an independent integral on dense samples.
+TEST(Naca5, ZeroLiftAngleOf23012EqualsXfoilsInviscidOne) {
   const naca5 a = naca5_of("23012");
   std::vector<double> x, yc;
   for (int i = 0; i <= 8000; ++i) {
@@ -170,8 +171,20 @@ TEST(Naca5, ZeroLiftAngleOf23012IsNearMinus1Point2Degrees) {
   c.alpha_deg = 0.0;
   const double cl_0 = solve(c).cl;
   const double panel_zero = -2.0 * cl_0 / (cl_0 - cl_m2);  // linear: Cl is linear in alpha
-  std::printf("23012 zero-lift angle: thin airfoil %.4f deg, panel method %.4f deg\n", thin, panel_zero);
-  EXPECT_NEAR(panel_zero, -1.2, 0.05);
+  shearfoil::test::xfoil_request q;
+  const solve_result base = solve(c);
+  for (auto it = base.nodes.rbegin(); it != base.nodes.rend(); ++it) q.points.push_back({it->x, it->y});
+  q.viscous = false;
+  q.alphas_deg = {-2.0, 0.0};
+  const auto peer = shearfoil::test::run_xfoil(q);
+  ASSERT_EQ(peer.size(), 2u);
+  const auto& [p0, p1] = std::pair(peer[0].alpha < peer[1].alpha ? peer[0] : peer[1],
+                                   peer[0].alpha < peer[1].alpha ? peer[1] : peer[0]);
+  const double xfoil_zero = p0.alpha - p0.cl * (p1.alpha - p0.alpha) / (p1.cl - p0.cl);
+  std::printf("23012 zero-lift angle: thin airfoil %.4f deg, panel method %.4f deg, XFOIL inviscid %.4f deg, "
+              "measured (Abbott) -1.2 deg\n",
+              thin, panel_zero, xfoil_zero);
+  EXPECT_NEAR(panel_zero, xfoil_zero, 0.05);
 }
 
 // The same points (shearfoil's 200-panel nodes, Selig order) solved by both
