@@ -153,8 +153,9 @@ TEST_P(LinearShearIncrement, LiftAddedByShearMatchesTheExactSolution) {
     EXPECT_EQ(r.iterations, 1);  // constant vorticity: no iteration
     const double e = std::abs((r.cl - r0.cl) / exact - 1.0);
     RecordProperty("error_" + std::to_string(panels), std::to_string(e));
-    if (s.within_half_percent_from != 0 && panels >= s.within_half_percent_from)
+    if (s.within_half_percent_from != 0 && panels >= s.within_half_percent_from) {
       EXPECT_LT(e, 0.005) << panels << " panels, exact increment " << exact;
+    }
     EXPECT_LT(e, prev) << panels << " panels: not converging";
     if (panels == 100) first = e;
     prev = e;
