@@ -13,6 +13,8 @@
 // (edge speed linear in s) up to 10 times before the march gives up.
 #include "shearfoil/solver/boundary_layer.hpp"
 
+#include "anderson_mixer.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -757,51 +759,6 @@ wake_layer march_wake(const std::vector<double>& ue_st, double theta_te, double 
   return out;
 }
 
-// Anderson mixing (Anderson 1965; Walker & Ni 2011) for the coupling's
-// fixed-point map x -> T(x): the next iterate combines the last few
-// residuals f = T(x) - x by least squares; depth 0 is plain relaxation.
-class coupling_mixer {
- public:
-  coupling_mixer(int depth, double beta) : depth_(depth), beta_(beta) {}
-  Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& tx) {
-    const Eigen::VectorXd f = tx - x;
-    if (has_prev_) {
-      dx_.push_back(x - x_prev_);
-      df_.push_back(f - f_prev_);
-      if (static_cast<int>(dx_.size()) > depth_) {
-        dx_.erase(dx_.begin());
-        df_.erase(df_.begin());
-      }
-    }
-    x_prev_ = x;
-    f_prev_ = f;
-    has_prev_ = true;
-    Eigen::VectorXd out = x + beta_ * f;
-    const int m = static_cast<int>(df_.size());
-    if (m == 0) return out;
-    Eigen::MatrixXd DF(f.size(), m), DX(f.size(), m);
-    for (int j = 0; j < m; ++j) {
-      DF.col(j) = df_[j];
-      DX.col(j) = dx_[j];
-    }
-    const Eigen::VectorXd c = DF.colPivHouseholderQr().solve(f);
-    if (!c.allFinite()) return out;
-    out -= (DX + beta_ * DF) * c;
-    return out;
-  }
-  void reset() {
-    dx_.clear();
-    df_.clear();
-    has_prev_ = false;
-  }
-
- private:
-  int depth_;
-  double beta_;
-  bool has_prev_ = false;
-  Eigen::VectorXd x_prev_, f_prev_;
-  std::vector<Eigen::VectorXd> dx_, df_;
-};
 
 }  // namespace
 
@@ -859,7 +816,7 @@ bool couple_with_wake(const panel_system& sys, const std::vector<vec2>& v0, cons
     x.head(n) = 0.3 * transpiration(g, first, 0.0);
     x.tail(m) = 0.3 * wake_sources(wl);
   }
-  coupling_mixer mixer(5, 0.3);
+  anderson_mixer mixer(5, 0.3);
   double change = 1e300;
   for (int pass = 1; pass <= max_passes; ++pass) {
     const Eigen::VectorXd q = x.head(n), lambda = x.tail(m);

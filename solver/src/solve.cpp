@@ -5,6 +5,8 @@
 //   -> surface speed -> U(y_inf) on the stagnation streamline -> Cp -> forces.
 #include "shearfoil/solver/solve.hpp"
 
+#include "anderson_mixer.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -62,50 +64,9 @@ std::string cat(const T&... parts) {
   return os.str();
 }
 
-// Anderson mixing for the fixed-point iteration zeta' = T(zeta'): the
-// transport map T is applied to the current iterate, and the next iterate
-// combines the last few residuals f = T(x) - x by least squares (Anderson
-// 1965; Walker & Ni 2011). With depth 0 this is plain relaxation
-// x <- x + beta f, which is what the seed does with beta = 1; the seed's plain
-// iteration oscillates for strong jets, Anderson mixing converges in 6-12.
-class anderson_mixer {
- public:
-  anderson_mixer(int depth, double beta) : depth_(depth), beta_(beta) {}
-  // Returns the next iterate from x and T(x).
-  Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& tx) {
-    const Eigen::VectorXd f = tx - x;
-    if (has_prev_ && depth_ > 0) {
-      dx_.push_back(x - x_prev_);
-      df_.push_back(f - f_prev_);
-      if (static_cast<int>(dx_.size()) > depth_) {
-        dx_.erase(dx_.begin());
-        df_.erase(df_.begin());
-      }
-    }
-    x_prev_ = x;
-    f_prev_ = f;
-    has_prev_ = true;
-    Eigen::VectorXd out = x + beta_ * f;
-    const int m = static_cast<int>(df_.size());
-    if (m == 0) return out;
-    Eigen::MatrixXd DF(f.size(), m), DX(f.size(), m);
-    for (int j = 0; j < m; ++j) {
-      DF.col(j) = df_[j];
-      DX.col(j) = dx_[j];
-    }
-    const Eigen::VectorXd theta = DF.colPivHouseholderQr().solve(f);
-    if (!theta.allFinite()) return out;
-    out -= (DX + beta_ * DF) * theta;
-    return out;
-  }
-
- private:
-  int depth_;
-  double beta_;
-  bool has_prev_ = false;
-  Eigen::VectorXd x_prev_, f_prev_;
-  std::vector<Eigen::VectorXd> dx_, df_;
-};
+// The vorticity iteration zeta' = T(zeta') is mixed by anderson_mixer
+// (anderson_mixer.hpp): the seed's plain iteration (depth 0, beta 1)
+// oscillates for strong jets, Anderson mixing converges in 6-12.
 
 struct stagnation_point {
   vec2 at;     // on the contour
