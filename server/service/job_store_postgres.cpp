@@ -643,6 +643,21 @@ bool postgres_job_store::record_sweep_progress(std::int64_t id, std::string_view
   return r.affected() == 1;
 }
 
+namespace {
+// The summary columns of a finished job, cl .. iterations, as parameters:
+// NULL where a sweep has no single value.
+void add_coefficients(pg::params& p, const result_summary& m) {
+  if (m.sweep) {
+    p.add_null().add_null().add_null().add_null();
+  } else {
+    p.add(m.cl).add(m.cd).add(m.cm_le).add(m.cm_c4);
+  }
+  p.add(m.converged);
+  if (m.sweep) p.add_null();
+  else p.add(m.iterations);
+}
+}  // namespace
+
 // Finishes a job under its lease with its result row, and tells the API
 // servers, in one statement (one round trip, one implicit transaction): the
 // status (succeeded, or canceled for a sweep that keeps its rows), the summary
@@ -654,14 +669,7 @@ bool postgres_job_store::finish_with_result(std::string_view operation, std::int
                                             const result_summary& m, std::optional<double> solve_ms) {
   pg::params p;
   p.add(id).add(owner).add(now_ms());
-  if (m.sweep) {
-    p.add_null().add_null().add_null().add_null();
-  } else {
-    p.add(m.cl).add(m.cd).add(m.cm_le).add(m.cm_c4);
-  }
-  p.add(m.converged);
-  if (m.sweep) p.add_null();
-  else p.add(m.iterations);
+  add_coefficients(p, m);
   p.add(solve_ms).add(status);
   if (m.sweep) p.add(m.rows).add(m.failed_rows);
   else p.add_null().add_null();
@@ -693,14 +701,7 @@ completed_and_claimed postgres_job_store::complete_and_claim(std::int64_t id, st
   const auto now = now_ms();
   pg::params p;
   p.add(id).add(owner).add(now);
-  if (m.sweep) {
-    p.add_null().add_null().add_null().add_null();
-  } else {
-    p.add(m.cl).add(m.cd).add(m.cm_le).add(m.cm_c4);
-  }
-  p.add(m.converged);
-  if (m.sweep) p.add_null();
-  else p.add(m.iterations);
+  add_coefficients(p, m);
   p.add(solve_ms);
   if (m.sweep) p.add(m.rows).add(m.failed_rows);
   else p.add_null().add_null();
